@@ -1,0 +1,82 @@
+"""One spacecraft's payload software: telemetry database + FD + FR + mode/role/regime logic.
+
+Both members run the same code built from the same spec and differ only in the id they are
+given ([FM]: "these two deployments are functionally identical; and simply able to discern
+which spacecraft they are running on via a local identifier"). ``Agent.tick`` is called at the
+FD rate (1 Hz) by a simulation or a test harness; the decisions are made by the pure
+:meth:`Runtime.step`, and the state after each tick is in ``agent.state``.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any, Iterable, Mapping, Optional
+
+from ..spec import ir
+from .detection import FaultDetector
+from .messages import Message, StateOfHealth
+from .state import AgentState, GroundCommand, StepInputs, StepOutputs
+from .step import Runtime
+from .telemetry import TelemetryDB
+
+
+class Agent:
+    def __init__(self, spec_or_runtime: ir.Spec | Runtime, spacecraft_id: str,
+                 state: Optional[AgentState] = None, t0: float = 0.0):
+        self.runtime = spec_or_runtime if isinstance(spec_or_runtime, Runtime) else Runtime(spec_or_runtime)
+        spec = self.runtime.spec
+        known = [s.id for s in spec.spacecraft]
+        if spacecraft_id not in known:
+            raise ValueError(f"unknown spacecraft {spacecraft_id!r}; the spec has {', '.join(known)}")
+        self.id = spacecraft_id
+        self.state = state if state is not None else self.runtime.initial_state()
+        self.fd = FaultDetector(spec)
+        self.db = TelemetryDB(spec, t0)
+        self.statuses = dict(self.fd.healthy)
+        self.seq = 0
+        self._isl = spec.fault_response.l1.subsystems.index("isl") if "isl" in spec.fault_response.l1.subsystems else None
+
+    @property
+    def maneuvering(self) -> bool:
+        return self.runtime.maneuvering(self.state)
+
+    def tick(self, t: float, telemetry: Mapping[str, Any] | None = None,
+             inbox: Iterable[Message] = (), events: Iterable[str] = (),
+             ground: Iterable[GroundCommand] = (), bus_event: str | None = None,
+             bus_warning: bool = False) -> StepOutputs:
+        """One 1 Hz cycle. Returns what was decided and the messages to put on the ISL."""
+        was_running = self.state.app_running
+        inbox = tuple(inbox)
+        if telemetry:
+            self.db.write(telemetry)
+        if was_running:
+            for message in inbox:
+                self.db.receive(message, t)
+            self.statuses, changed = self.fd.step(self.db.snapshot(t))
+        else:
+            changed = False
+        inputs = StepInputs(self.statuses, changed, tuple(events), tuple(ground), inbox if was_running else (),
+                            bus_event, bus_warning)
+        self.state, out = self.runtime.step(self.state, inputs, self.id)
+        if out.messages:
+            out = StepOutputs(tuple(self._stamp(m) for m in out.messages), out.decision, out.log)
+        if self.state.app_running and not was_running:
+            self.fd.reset()
+            self.db.last_remote_time = t
+            self.statuses = dict(self.fd.healthy)
+        if self.state.app_running and self._isl_on():
+            self.seq += 1
+            out = StepOutputs(out.messages + (self.state_of_health(),), out.decision, out.log)
+        return out
+
+    def _stamp(self, message: Message) -> Message:
+        self.seq += 1
+        return replace(message, seq=self.seq)
+
+    def _isl_on(self) -> bool:
+        return self._isl is None or self.state.subsystem_on[self._isl]
+
+    def state_of_health(self) -> StateOfHealth:
+        s = self.statuses
+        return StateOfHealth(self.id, self.seq, bool(s.get("maneuver_planning_local", True)),
+                             bool(s.get("maneuver_execution_local", True)), self.state.role,
+                             self.state.mode, self.state.regime, self.state.epoch)

@@ -1,0 +1,67 @@
+"""Fault detection (FD): telemetry -> statuses at a fixed rate, reporting only changes.
+
+[FM] Fault Detection Implementation and Table 3. Each condition compares telemetry; when it has
+held on every sample for at least its persistence duration it counts as true ("if it evaluates
+to true for longer than the persistence duration, the corresponding status will be diagnosed").
+With samples every ``period`` seconds, a condition true on the samples at t0, t0+period, ...,
+t0+k*period counts from the sample where k*period >= persistence; persistence 0 counts at once.
+The conditions of one status combine by OR or AND; a status read by another monitor (Table 3:
+"ISL HW Error from Subsys FD") is diagnosed first, in the same cycle. FD hands a diagnosis to FR
+only if it differs from the previous one it handed over.
+"""
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+from ..spec import expr as E
+from ..spec import ir
+
+_EPS = 1e-9
+
+
+class FaultDetector:
+    """The FD of one member; stateful (persistence counters and the last reported diagnosis)."""
+
+    def __init__(self, spec: ir.Spec):
+        self.spec = spec
+        self.period = spec.fd_period_s
+        self._monitors = []
+        for m in spec.monitors:
+            status = spec.status[m.status]
+            conds = tuple((E.compile_python(c.expr), c.persistence_s) for c in m.conditions)
+            self._monitors.append((m.status, status.polarity == "working", m.combine == "and", conds))
+        self.healthy = {s.id: s.polarity == "working" for s in spec.statuses}
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget persistence history (app restart)."""
+        self._runs = [[0] * len(conds) for (_, _, _, conds) in self._monitors]
+        self.last_reported = dict(self.healthy)
+
+    def evaluate(self, telemetry: Mapping[str, Any]) -> dict[str, bool]:
+        """One FD cycle: the full diagnosis (status -> value by its polarity)."""
+        env = dict(telemetry)
+        statuses: dict[str, bool] = {}
+        period = self.period
+        for (status, working, all_of, conds), runs in zip(self._monitors, self._runs):
+            fired = []
+            for i, (fn, persistence) in enumerate(conds):
+                if fn(env):
+                    runs[i] += 1
+                    fired.append((runs[i] - 1) * period + _EPS >= persistence)
+                else:
+                    runs[i] = 0
+                    fired.append(False)
+            fault = all(fired) if all_of else any(fired)
+            value = (not fault) if working else fault
+            statuses[status] = value
+            env[status] = value
+        return statuses
+
+    def step(self, telemetry: Mapping[str, Any]) -> tuple[dict[str, bool], bool]:
+        """Run one cycle; returns (diagnosis, whether it is to be passed to FR)."""
+        statuses = self.evaluate(telemetry)
+        changed = statuses != self.last_reported
+        if changed:
+            self.last_reported = statuses
+        return statuses, changed

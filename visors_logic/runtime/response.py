@@ -1,0 +1,123 @@
+"""Fault response (FR): pick exactly one level for a diagnosis and say what it recommends.
+
+[FM] Figures 11-12: L3 (collision risk) first and separately; else L1 (a subsystem HW error ->
+turn it off, SW error -> power cycle it, bounded); else L2, the formation table of Figure 13.
+The levels are tried in the spec's deconfliction order and the first that applies is the only
+one returned. In the autonomous off-nominal regime a response is held back unless its priority
+passes the episode's gate (fault_response.yaml ``offnominal_gate``).
+
+Everything that does not depend on the diagnosis is computed once in :class:`FaultResponder`:
+the L2 table becomes a lookup array over the 2**n input combinations, and every possible
+:class:`Decision` is built in advance, so one call costs a few dictionary reads.
+"""
+from __future__ import annotations
+
+from typing import Mapping, Optional, Sequence
+
+from ..spec import ir
+from .state import NO_DECISION, Decision
+
+_L3_TO_MODE = {"escape": "escape", "switch_to_safe": "switch_to_safe", "no_mode_switch": "no_mode_switch"}
+
+
+class FaultResponder:
+    """Compiled FR logic of one spec (identical on every member)."""
+
+    def __init__(self, spec: ir.Spec):
+        fr = spec.fault_response
+        self.spec = spec
+        self.order = fr.order
+        self.gate_at_least = fr.offnominal_gate == "at_least"
+        self.active_role = spec.maneuvering_role
+        self.fault_response_regimes = frozenset(r.id for r in spec.regimes if r.fault_response)
+        self.offnominal_regimes = frozenset(
+            r.id for r in spec.regimes if r.fault_response and r.id != _nominal_regime(spec))
+        self.l2_inputs = fr.l2.inputs
+        self.l2_rows = fr.l2.rows
+        self.l3_status = fr.l3.status
+        self.l1 = fr.l1
+        self.subsystem_index = {s: i for i, s in enumerate(fr.l1.subsystems)}
+        roles = spec.role_ids
+        self._l3 = {role: self._l3_decision(fr.l3, role) for role in roles}
+        self._l1 = [(r.status, self.subsystem_index[r.subsystem], r.action,
+                     Decision("L1", subsystem_action=(r.subsystem, r.action), priority=fr.l1.priority,
+                              rule=f"l1.{r.status}", reason=f"{r.status}: {r.action} {r.subsystem}"))
+                    for r in fr.l1.rules]
+        self._l2 = {role: self._l2_lookup(role) for role in roles}
+
+    # -- precomputation
+    def _l3_decision(self, l3: ir.L3, role: str) -> Decision:
+        response = l3.if_active if role == self.active_role else l3.if_passive
+        return Decision("L3", mode_response=_L3_TO_MODE[response], priority=l3.priority,
+                        rule="l3", reason=f"{l3.status}: {response} ({role})")
+
+    def _l2_lookup(self, role: str) -> list[Decision]:
+        """Decision for every input combination; index bit i (MSB first) = input i working."""
+        n = len(self.l2_inputs)
+        table: list[Decision] = []
+        for index in range(1 << n):
+            bits = tuple(bool(index >> (n - 1 - i) & 1) for i in range(n))
+            row = next((r for r in self.l2_rows if r.matches(bits)), None)
+            if row is None:
+                pattern = "".join("1" if b else "0" for b in bits)
+                table.append(Decision(None, reason=f"no L2 row matches {pattern}"))
+            elif "0" not in row.pattern:
+                table.append(NO_DECISION)
+            else:
+                table.append(Decision(
+                    "L2", role_response=row.if_active if role == self.active_role else row.if_passive,
+                    mode_response=row.mode, priority=row.priority, rule=f"l2.row{row.index}",
+                    reason=f"L2 row {row.index} ({row.pattern})"))
+        return table
+
+    # -- the call
+    def l2_index(self, statuses: Mapping[str, bool]) -> int:
+        index = 0
+        for name in self.l2_inputs:
+            index = (index << 1) | (1 if statuses[name] else 0)
+        return index
+
+    def candidate(self, statuses: Mapping[str, bool], role: str,
+                  subsystem_on: Sequence[bool], power_cycles: Sequence[int]) -> Decision:
+        """The response before regime rules and gating: the first level that applies."""
+        for level in self.order:
+            if level == "L3":
+                if statuses[self.l3_status]:
+                    return self._l3[role]
+            elif level == "L1":
+                limit = self.l1.power_cycle_limit
+                for status, sub, action, decision in self._l1:
+                    if statuses[status] and subsystem_on[sub] and (
+                            action == "turn_off" or power_cycles[sub] < limit):
+                        return decision
+            else:
+                decision = self._l2[role][self.l2_index(statuses)]
+                if decision.level is not None:
+                    return decision
+        return NO_DECISION
+
+    def decide(self, statuses: Mapping[str, bool], role: str, regime: str,
+               subsystem_on: Sequence[bool], power_cycles: Sequence[int],
+               episode_priority: int) -> Decision:
+        """One FR call. Returns the decision to execute (``level`` None if nothing is)."""
+        if regime not in self.fault_response_regimes:
+            return Decision(None, reason=f"no fault response in the {regime} regime")
+        decision = self.candidate(statuses, role, subsystem_on, power_cycles)
+        if decision.level is None or regime not in self.offnominal_regimes:
+            return decision
+        passes = (decision.priority >= episode_priority if self.gate_at_least
+                  else decision.priority > episode_priority)
+        if passes:
+            return decision
+        return Decision(None, decision.role_response, decision.mode_response,
+                        decision.subsystem_action, decision.priority, decision.rule, gated=True,
+                        reason=f"{decision.reason}: held back, priority {decision.priority} "
+                               f"below the episode's {episode_priority}")
+
+
+def _nominal_regime(spec: ir.Spec) -> Optional[str]:
+    """The autonomous regime that a fault response leaves (source of the 'fault_response' edge)."""
+    for t in spec.regime_transitions:
+        if t.trigger == "fault_response":
+            return t.source
+    return None

@@ -1,0 +1,248 @@
+"""The pure step function of one member: ``Runtime.step(state, inputs) -> (state, outputs)``.
+
+This is the payload software's control logic with nothing hidden: no clock, no I/O, no
+randomness. The Agent wraps it with telemetry and fault detection; the proofs encode exactly
+this function. Within one step the order is fixed and documented:
+
+1. the assert handler / bus warning: a stopping app sends its shutdown notice (delegating the
+   active role when FR row "0------" says send_switch) and stops;
+2. bus transitions (a bus exit from FRP stops the app; a commanded entry into FRP boots it);
+3. ground commands, in the order received (the ground overrides autonomy);
+4. received role-switch commands and delegating notices (accepted only when fresh and allowed);
+5. fault response, when FD passed a changed diagnosis;
+6. on-board GNC events (orbit reached, campaign complete, CAM complete).
+"""
+from __future__ import annotations
+
+from typing import Mapping
+
+from ..spec import expr as E
+from ..spec import ir
+from .messages import RoleSwitchCommand, ShutdownNotice, carries_role
+from .modes import ModeTable
+from .response import FaultResponder
+from .state import AgentState, Decision, StepInputs, StepOutputs
+
+MODE_RESPONSE_TRIGGER = {
+    "switch_to_safe": "fr_switch_to_safe",
+    "revert_to_standby": "fr_revert_to_standby",
+    "escape": "fr_escape",
+}
+# Status ids the control logic itself reads (the identifiers the papers' tables use).
+APP_STATUS = "fsw_app_local"
+REQUIRED_STATUSES = (APP_STATUS,)
+
+
+class RuntimeBuildError(ValueError):
+    """The spec lacks something the runtime needs (reported before any machine runs)."""
+
+
+class Runtime:
+    """One spec compiled for execution; shared by every member (identical code, own state)."""
+
+    def __init__(self, spec: ir.Spec):
+        missing = [s for s in REQUIRED_STATUSES if s not in spec.status]
+        if missing:
+            raise RuntimeBuildError(f"spec {spec.name!r} has no status {', '.join(missing)}")
+        for trigger in MODE_RESPONSE_TRIGGER.values():
+            if trigger not in spec.trigger:
+                raise RuntimeBuildError(f"spec {spec.name!r} declares no mode trigger {trigger!r}")
+        self.spec = spec
+        self.responder = FaultResponder(spec)
+        self.modes = ModeTable(spec)
+        self.active = spec.maneuvering_role
+        self.passive = spec.non_maneuvering_role
+        self.accept_guard = E.compile_python(spec.role_switch.accept_when)
+        self.bus_edges = {(t.source, t.trigger): t for t in spec.bus.transitions}
+        self.regime_edges = {(t.source, t.trigger): t for t in spec.regime_transitions}
+        self.subsystems = spec.fault_response.l1.subsystems
+        self.variables_initial = tuple(v.initial for v in spec.variables)
+        self.var_index = {v.id: i for i, v in enumerate(spec.variables)}
+        self.maneuvering_modes = frozenset(m.id for m in spec.modes if m.maneuvers)
+        self.autonomous_regimes = frozenset(r.id for r in spec.regimes if r.autonomous_transitions)
+
+    # ---------------------------------------------------------------- states
+    def initial_state(self) -> AgentState:
+        """A member at launch: bus in its initial state, software not running."""
+        spec = self.spec
+        state = AgentState(
+            bus=spec.bus.initial, app_running=False, mode=spec.mode_initial,
+            role=spec.role_switch.role_on_boot, regime=spec.role_switch.regime_on_boot,
+            variables=self.variables_initial, epoch=spec.role_switch.epoch_initial,
+            episode_priority=-1, power_cycles=(0,) * len(self.subsystems),
+            subsystem_on=(True,) * len(self.subsystems))
+        return self.boot(state) if state.bus == spec.bus.hosts_software else state
+
+    def boot(self, state: AgentState) -> AgentState:
+        """The HSA starts (bus entered FRP): boot mode, boot role and regime; epoch kept."""
+        spec = self.spec
+        mode = spec.boot_default_mode if state.commissioned else spec.mode_initial
+        return state.evolve(
+            app_running=True, mode=mode, role=spec.role_switch.role_on_boot,
+            regime=spec.role_switch.regime_on_boot, variables=self.variables_initial,
+            episode_priority=-1, power_cycles=(0,) * len(self.subsystems))
+
+    def stop(self, state: AgentState) -> AgentState:
+        """The HSA stops: a stopped app holds no role (it boots passive, roles.yaml)."""
+        return state.evolve(app_running=False, role=self.spec.role_switch.role_on_boot)
+
+    def maneuvering(self, state: AgentState) -> bool:
+        """Whether this member may maneuver now (by its own software, in any regime)."""
+        return (state.app_running and state.role == self.active
+                and state.mode in self.maneuvering_modes)
+
+    def autonomously_maneuvering(self, state: AgentState) -> bool:
+        return self.maneuvering(state) and state.regime in self.autonomous_regimes
+
+    # ---------------------------------------------------------------- the step
+    def step(self, state: AgentState, inputs: StepInputs, sender: str = "") -> tuple[AgentState, StepOutputs]:
+        log: list[str] = []
+        messages: list = []
+        decision: Decision | None = None
+        statuses = inputs.statuses
+
+        if state.app_running and (inputs.bus_warning or not statuses.get(APP_STATUS, True)):
+            state, notice = self._shutdown(state, statuses, sender, log)
+            messages.append(notice)
+        state = self._bus(state, inputs, log)
+        if not state.app_running:
+            return state, StepOutputs(tuple(messages), None, tuple(log))
+
+        for command in inputs.ground:
+            state = self._ground(state, command, statuses, log)
+        for message in inputs.inbox:
+            if carries_role(message):
+                state = self._receive_role(state, message, statuses, log)
+        if inputs.diagnosis_changed:
+            decision = self.responder.decide(statuses, state.role, state.regime, state.subsystem_on,
+                                             state.power_cycles, state.episode_priority)
+            if decision.level is not None:
+                state, sent = self._execute(state, decision, statuses, sender, log)
+                messages.extend(sent)
+            elif decision.gated:
+                log.append(f"FR {decision.reason}")
+        for event in inputs.events:
+            state = self._mode(state, event, "autonomous", statuses, log)
+        return state, StepOutputs(tuple(messages), decision, tuple(log))
+
+    # ---------------------------------------------------------------- pieces
+    def _shutdown(self, state, statuses, sender, log):
+        """Assert handler (or bus warning): notice to the remote, delegating if FR says so."""
+        dying = dict(statuses)
+        dying[APP_STATUS] = False
+        d = self.responder.decide(dying, state.role, state.regime, state.subsystem_on,
+                                  state.power_cycles, state.episode_priority)
+        delegate = d.level is not None and d.role_response == "send_switch" and state.role == self.active
+        epoch = state.epoch + 1 if delegate else state.epoch
+        log.append(f"app stopping: shutdown notice (delegate={delegate}, epoch={epoch})")
+        return self.stop(state.evolve(epoch=epoch)), ShutdownNotice(sender, delegate, epoch)
+
+    def _bus(self, state: AgentState, inputs: StepInputs, log) -> AgentState:
+        triggers = [inputs.bus_event] if inputs.bus_event else []
+        triggers += [c.name for c in inputs.ground if c.kind == "bus"]
+        hosts = self.spec.bus.hosts_software
+        for trigger in triggers:
+            edge = self.bus_edges.get((state.bus, trigger))
+            if edge is None:
+                log.append(f"bus: {trigger} ignored in {state.bus}")
+                continue
+            was_up = state.bus == hosts
+            state = state.evolve(bus=edge.target)
+            log.append(f"bus: {edge.source} -> {edge.target} ({trigger})")
+            if was_up and edge.target != hosts and state.app_running:
+                state = self.stop(state)
+                log.append("app stopped with the bus leaving FRP")
+            elif not was_up and edge.target == hosts:
+                state = self.boot(state)
+                log.append(f"app booted in {state.mode}")
+        return state
+
+    def _ground(self, state: AgentState, command, statuses, log) -> AgentState:
+        kind = command.kind
+        if kind == "bus":
+            return state  # handled with the bus, before the app can run
+        if kind == "mode":
+            return self._mode(state, command.name, "ground", statuses, log)
+        if kind == "regime":
+            return self._regime(state, command.name, log)
+        if kind == "role":
+            epoch = max(state.epoch, command.epoch)
+            log.append(f"ground: role {command.name} (epoch {epoch})")
+            return state.evolve(role=command.name, epoch=epoch)
+        if kind == "power_on":
+            on = list(state.subsystem_on)
+            on[self.subsystems.index(command.name)] = True
+            log.append(f"ground: power on {command.name}")
+            return state.evolve(subsystem_on=tuple(on))
+        if kind == "commissioned":
+            return state.evolve(commissioned=True)
+        raise ValueError(f"unknown ground command kind {kind!r}")
+
+    def _mode(self, state: AgentState, trigger: str, origin: str, statuses, log) -> AgentState:
+        mode, variables, taken = self.modes.fire(state.mode, state.variables, trigger, origin,
+                                                 state.role, state.regime, statuses)
+        if taken is None:
+            return state
+        log.append(f"mode: {taken.source} -> {taken.target} ({trigger})")
+        return state.evolve(mode=mode, variables=variables)
+
+    def _regime(self, state: AgentState, trigger: str, log) -> AgentState:
+        edge = self.regime_edges.get((state.regime, trigger))
+        if edge is None:
+            return state
+        log.append(f"regime: {edge.source} -> {edge.target} ({trigger})")
+        state = state.evolve(regime=edge.target)
+        for item in self.spec.regime[edge.target].reset_on_entry:
+            if item == "power_cycle_counters":
+                state = state.evolve(power_cycles=(0,) * len(self.subsystems))
+            elif item == "episode_priority":
+                state = state.evolve(episode_priority=-1)
+            elif item in self.var_index:
+                values = list(state.variables)
+                values[self.var_index[item]] = self.variables_initial[self.var_index[item]]
+                state = state.evolve(variables=tuple(values))
+        return state
+
+    def guard_env(self, state: AgentState, statuses: Mapping[str, bool]) -> dict:
+        return self.modes.env(state.mode, state.role, state.regime, state.variables, statuses)
+
+    def _receive_role(self, state: AgentState, message, statuses, log) -> AgentState:
+        fresh = message.epoch > state.epoch
+        allowed = bool(self.accept_guard(self.guard_env(state, statuses)))
+        if not (fresh and allowed):
+            why = "stale epoch" if not fresh else "accept_when is false"
+            log.append(f"role switch from {message.sender} (epoch {message.epoch}) refused: {why}")
+            return state
+        log.append(f"role switch accepted (epoch {message.epoch}): {state.role} -> {self.active}")
+        state = state.evolve(role=self.active, epoch=message.epoch)
+        return self._regime(state, "fault_response", log)
+
+    def _execute(self, state: AgentState, decision: Decision, statuses, sender, log):
+        sent = []
+        log.append(f"FR {decision.level}: {decision.reason}")
+        if decision.subsystem_action:
+            subsystem, action = decision.subsystem_action
+            i = self.subsystems.index(subsystem)
+            if action == "turn_off":
+                on = list(state.subsystem_on)
+                on[i] = False
+                state = state.evolve(subsystem_on=tuple(on))
+            else:
+                cycles = list(state.power_cycles)
+                cycles[i] += 1
+                state = state.evolve(power_cycles=tuple(cycles))
+        if decision.role_response == "send_switch" and state.role == self.active:
+            # Principle 5: demote first, then hand over with the next epoch.
+            state = state.evolve(role=self.passive, epoch=state.epoch + 1)
+            sent.append(RoleSwitchCommand(sender, state.epoch))
+            log.append(f"role: demoted to {self.passive}, switch command sent (epoch {state.epoch})")
+        trigger = MODE_RESPONSE_TRIGGER.get(decision.mode_response)
+        if trigger:
+            before = state.mode
+            state = self._mode(state, trigger, "autonomous", statuses, log)
+            if decision.mode_response == "escape" and state.mode == before:
+                # Escape refused (a CAM was already flown this episode): safe the spacecraft.
+                state = self._mode(state, "fr_switch_to_safe", "autonomous", statuses, log)
+        state = self._regime(state, "fault_response", log)
+        state = state.evolve(episode_priority=max(state.episode_priority, decision.priority))
+        return state, sent

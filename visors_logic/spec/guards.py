@@ -1,0 +1,63 @@
+"""Overlap check for guards of edges that leave one state on one trigger.
+
+``transitions`` lets the first matching edge win, so two edges that can be enabled together make
+a machine's behaviour depend on the order of lines in a file. The loader and the machine
+builders both call :func:`find_overlaps` and refuse such a spec. Guards read only finite-domain
+names (bool, enum), so the check enumerates their joint values exactly.
+"""
+from __future__ import annotations
+
+import itertools
+from typing import Iterable, Mapping, Optional
+
+from . import expr as E
+from . import ir
+
+
+def _domain(t: E.Type) -> tuple:
+    if t == E.BOOL:
+        return (False, True)
+    if t.kind == "enum":
+        return t.values
+    return ()
+
+
+def overlap(a: Optional[E.Expr], b: Optional[E.Expr], symbols: Mapping[str, E.Type]) -> Optional[dict]:
+    """A valuation of the guards' names where both hold, or None if they are exclusive."""
+    used = sorted((E.names(a) if a else frozenset()) | (E.names(b) if b else frozenset()))
+    domains = [_domain(symbols[n]) for n in used]
+    if any(not d for d in domains):
+        return {n: "?" for n in used}  # a non-finite name: cannot show exclusion, assume overlap
+    fa = E.compile_python(a) if a else (lambda env: True)
+    fb = E.compile_python(b) if b else (lambda env: True)
+    for values in itertools.product(*domains):
+        env = dict(zip(used, values))
+        if fa(env) and fb(env):
+            return env
+    return None
+
+
+def find_overlaps(transitions: Iterable[ir.ModeTransition], symbols: Mapping[str, E.Type]):
+    """Yield (first, second, witness) for every pair of edges that can be enabled together."""
+    groups: dict[tuple[str, str], list[ir.ModeTransition]] = {}
+    for t in transitions:
+        groups.setdefault((t.source, t.trigger), []).append(t)
+    for edges in groups.values():
+        for a, b in itertools.combinations(edges, 2):
+            if a.kind != b.kind:
+                continue  # a ground command and an on-board trigger never fire together
+            if a.kind == "autonomous" and not (a.regimes & b.regimes):
+                continue
+            witness = overlap(a.guard, b.guard, symbols)
+            if witness is not None:
+                yield a, b, witness
+
+
+def guard_symbols(spec: ir.Spec) -> dict[str, E.Type]:
+    """Names a mode guard or the role-switch acceptance rule may read."""
+    symbols: dict[str, E.Type] = {v.id: v.type for v in spec.variables}
+    symbols.update(role=E.enum(*spec.role_ids), regime=E.enum(*spec.regime_ids),
+                   mode=E.enum(*spec.mode_ids))
+    for s in spec.statuses:
+        symbols.setdefault(s.id, E.BOOL)
+    return symbols

@@ -1,0 +1,391 @@
+"""The typed, immutable intermediate representation of a spec.
+
+The front end (:mod:`visors_logic.spec.load`) builds one :class:`Spec` from the YAML files and
+every backend (runtime, verify, codegen, sim) reads only this. All nodes are frozen dataclasses
+holding tuples and frozensets, so a loaded spec cannot change under a running proof or machine.
+Each node keeps the :class:`~visors_logic.spec.errors.Location` it came from (excluded from
+equality) so backends can point a user back at the YAML.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Optional, Union
+
+from .errors import Location
+from .expr import Expr, Type
+
+NOWHERE = Location("<generated>")
+Value = Union[bool, int, float, str]
+
+
+def _loc() -> Location:
+    return field(default=NOWHERE, compare=False, repr=False)
+
+
+# ------------------------------------------------------------------ bus
+
+@dataclass(frozen=True)
+class BusState:
+    id: str
+    title: str
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class BusTransition:
+    id: str
+    source: str
+    target: str
+    trigger: str
+    kind: str  # 'autonomous' | 'command'
+    warning_s: tuple[float, ...] = ()
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class Bus:
+    states: tuple[BusState, ...]
+    initial: str
+    hosts_software: str
+    transitions: tuple[BusTransition, ...]
+
+    @cached_property
+    def state_ids(self) -> tuple[str, ...]:
+        return tuple(s.id for s in self.states)
+
+
+# ------------------------------------------------------------------ roles and regimes
+
+@dataclass(frozen=True)
+class Role:
+    id: str
+    maneuvers: bool
+    title: str
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class RoleSwitch:
+    demote_before_promote: bool
+    epoch_initial: int
+    accept_when: Expr
+    accept_when_text: str
+    role_on_boot: str
+    regime_on_boot: str
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class Regime:
+    id: str
+    title: str
+    allowed_roles: frozenset[tuple[str, str]]
+    autonomous_transitions: bool
+    fault_response: bool
+    reset_on_entry: tuple[str, ...]
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class RegimeTransition:
+    id: str
+    source: str
+    target: str
+    trigger: str
+    kind: str
+    loc: Location = _loc()
+
+
+# ------------------------------------------------------------------ modes
+
+@dataclass(frozen=True)
+class Mode:
+    id: str
+    title: str
+    nominal: bool
+    maneuvers: bool
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class Variable:
+    id: str
+    type: Type
+    initial: Value
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class Trigger:
+    id: str
+    source: str  # 'ground' | 'autonomous'
+    title: str
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class ModeTransition:
+    """One edge of the mission-mode machine.
+
+    ``kind == 'command'`` edges fire only on a ground command trigger; ``autonomous`` edges fire
+    only on on-board triggers and only in the listed ``regimes``. ``sets`` assigns mode variables.
+    ``generated`` marks the edges expanded from ``command_any_to_any``.
+    """
+
+    id: str
+    source: str
+    target: str
+    trigger: str
+    kind: str
+    guard: Optional[Expr]
+    guard_text: str
+    sets: tuple[tuple[str, Value], ...]
+    regimes: frozenset[str]
+    cite: str = ""
+    generated: bool = False
+    loc: Location = _loc()
+
+
+# ------------------------------------------------------------------ fault detection
+
+@dataclass(frozen=True)
+class Channel:
+    id: str
+    type: Type
+    unit: str
+    source: str  # 'local' | 'remote'
+    nominal: Value
+    title: str
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class Status:
+    """A diagnosed status. ``polarity='fault'``: true means the error is present; ``'working'``:
+    true means the function works (the L2 table's 1)."""
+
+    id: str
+    group: str  # 'subsystem' | 'formation' | 'safety'
+    polarity: str
+    title: str
+    subsystem: str = ""
+    error: str = ""  # 'hw' | 'sw' for subsystem statuses
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class Condition:
+    """``expr`` must hold continuously for ``persistence_s`` to count. When written as a Table 3
+    row (channel, comparison, value) those fields are kept for the parallel-array backends."""
+
+    expr: Expr
+    text: str
+    persistence_s: float
+    channel: str = ""
+    compare: str = ""
+    value: Optional[Value] = None
+    cite: str = ""
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class Monitor:
+    """Diagnoses the FAULT of ``status`` when its conditions combine true (``or``/``and``)."""
+
+    status: str
+    combine: str
+    conditions: tuple[Condition, ...]
+    loc: Location = _loc()
+
+
+# ------------------------------------------------------------------ fault response
+
+@dataclass(frozen=True)
+class L1Rule:
+    status: str
+    subsystem: str
+    action: str  # 'turn_off' | 'power_cycle'
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class L1:
+    power_cycle_limit: int
+    priority: int
+    rules: tuple[L1Rule, ...]
+
+    @cached_property
+    def subsystems(self) -> tuple[str, ...]:
+        seen: list[str] = []
+        for r in self.rules:
+            if r.subsystem not in seen:
+                seen.append(r.subsystem)
+        return tuple(seen)
+
+
+@dataclass(frozen=True)
+class L2Row:
+    index: int  # 1-based, as printed in the paper
+    pattern: str
+    if_active: str
+    if_passive: str
+    mode: str
+    priority: int
+    loc: Location = _loc()
+
+    def matches(self, bits: tuple[bool, ...]) -> bool:
+        return all(c == "-" or (c == "1") == b for c, b in zip(self.pattern, bits))
+
+
+@dataclass(frozen=True)
+class L2Table:
+    inputs: tuple[str, ...]
+    rows: tuple[L2Row, ...]
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class L3:
+    status: str
+    if_active: str
+    if_passive: str
+    priority: int
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class FaultResponse:
+    order: tuple[str, ...]
+    offnominal_gate: str  # 'at_least' | 'higher'
+    l1: L1
+    l2: L2Table
+    l3: L3
+
+
+# ------------------------------------------------------------------ FMECA and assumptions
+
+@dataclass(frozen=True)
+class FmecaFault:
+    function: str
+    member: str
+    onset: str
+    cause: str = ""
+
+
+@dataclass(frozen=True)
+class FmecaScenario:
+    id: str
+    severity: int
+    likelihood: int
+    observability: int
+    rpn: int
+    faults: Optional[tuple[FmecaFault, ...]]
+    stated: str = ""
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class FmecaMatrix:
+    id: str
+    cite: str
+    functions: tuple[str, ...]
+    members: tuple[str, ...]
+    scenarios: tuple[FmecaScenario, ...]
+
+
+@dataclass(frozen=True)
+class Assumption:
+    id: str
+    text: str
+    cite: str
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class Spacecraft:
+    id: str
+    title: str
+
+
+# ------------------------------------------------------------------ the whole spec
+
+@dataclass(frozen=True)
+class Spec:
+    name: str
+    title: str
+    source: str
+    spacecraft: tuple[Spacecraft, ...]
+    fd_period_s: float
+    bus: Bus
+    roles: tuple[Role, ...]
+    role_switch: RoleSwitch
+    regimes: tuple[Regime, ...]
+    regime_initial: str
+    regime_transitions: tuple[RegimeTransition, ...]
+    modes: tuple[Mode, ...]
+    mode_initial: str
+    boot_default_mode: str
+    variables: tuple[Variable, ...]
+    triggers: tuple[Trigger, ...]
+    mode_transitions: tuple[ModeTransition, ...]
+    channels: tuple[Channel, ...]
+    statuses: tuple[Status, ...]
+    monitors: tuple[Monitor, ...]
+    fault_response: FaultResponse
+    fmeca: tuple[FmecaMatrix, ...] = ()
+    assumptions: tuple[Assumption, ...] = ()
+
+    # Lookups, derived once. (cached_property writes the instance __dict__ directly, which a
+    # frozen dataclass allows.)
+    @cached_property
+    def mode_ids(self) -> tuple[str, ...]:
+        return tuple(m.id for m in self.modes)
+
+    @cached_property
+    def role_ids(self) -> tuple[str, ...]:
+        return tuple(r.id for r in self.roles)
+
+    @cached_property
+    def regime_ids(self) -> tuple[str, ...]:
+        return tuple(r.id for r in self.regimes)
+
+    @cached_property
+    def mode(self) -> dict[str, Mode]:
+        return {m.id: m for m in self.modes}
+
+    @cached_property
+    def regime(self) -> dict[str, Regime]:
+        return {r.id: r for r in self.regimes}
+
+    @cached_property
+    def role(self) -> dict[str, Role]:
+        return {r.id: r for r in self.roles}
+
+    @cached_property
+    def trigger(self) -> dict[str, Trigger]:
+        return {t.id: t for t in self.triggers}
+
+    @cached_property
+    def status(self) -> dict[str, Status]:
+        return {s.id: s for s in self.statuses}
+
+    @cached_property
+    def channel(self) -> dict[str, Channel]:
+        return {c.id: c for c in self.channels}
+
+    @cached_property
+    def variable(self) -> dict[str, Variable]:
+        return {v.id: v for v in self.variables}
+
+    @cached_property
+    def maneuvering_role(self) -> str:
+        return next(r.id for r in self.roles if r.maneuvers)
+
+    @cached_property
+    def non_maneuvering_role(self) -> str:
+        return next(r.id for r in self.roles if not r.maneuvers)
+
+    @cached_property
+    def subsystem_statuses(self) -> tuple[Status, ...]:
+        return tuple(s for s in self.statuses if s.group == "subsystem")

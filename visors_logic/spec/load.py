@@ -1,0 +1,689 @@
+"""Front end: read a spec directory, validate it, and build the IR.
+
+Loading happens in three passes, each reporting every problem it finds:
+
+1. YAML syntax (:mod:`.yamlsource`), with positions;
+2. structure against the JSON Schemas (:mod:`.schema`);
+3. meaning: names that must exist, unique ids, expressions that parse and type-check, L2
+   patterns that fit the inputs, guards on the same (mode, trigger) that can never both hold,
+   FMECA RPNs that equal severity x likelihood x observability.
+
+Only a spec that passes all three becomes a :class:`~visors_logic.spec.ir.Spec`.
+"""
+from __future__ import annotations
+
+import difflib
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+import jsonschema
+
+from . import expr as E
+from . import ir
+from .errors import Collector, Diagnostic, Location, SpecError
+from .guards import find_overlaps
+from .schema import OPTIONAL_KINDS, REQUIRED_KINDS, SCHEMAS
+from .yamlsource import Node, Seq, load_yaml
+
+ROLE_RESPONSES = ("send_switch", "recv_switch", "no_switch")
+
+
+def load_spec(path: str | Path) -> ir.Spec:
+    """Load and validate the spec in directory ``path``; raise :class:`SpecError` if it is invalid."""
+    root = Path(path)
+    docs = _read_files(root)
+    return _Builder(root, docs).build()
+
+
+# ------------------------------------------------------------------ pass 1 and 2
+
+def _read_files(root: Path) -> dict[str, tuple[str, Node]]:
+    """kind -> (file name, document). Raises with every syntax and schema error."""
+    if not root.is_dir():
+        raise SpecError([Diagnostic(Location(str(root)), "spec directory not found",
+                                    "pass the directory that holds the spec's *.yaml files")])
+    files = sorted(p for p in root.iterdir() if p.suffix in (".yaml", ".yml") and p.is_file())
+    out = Collector()
+    if not files:
+        out.error(Location(str(root)), "no *.yaml files in the spec directory",
+                  f"a spec needs the files of kind {', '.join(REQUIRED_KINDS)}")
+        out.raise_if_any()
+    docs: dict[str, tuple[str, Node]] = {}
+    for path in files:
+        name = str(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError as exc:
+            out.error(Location(name), f"file is not UTF-8 text ({exc.reason})", "save it as UTF-8")
+            continue
+        try:
+            data = load_yaml(text, name)
+        except SpecError as exc:
+            out.diagnostics.extend(exc.diagnostics)
+            continue
+        kind = _file_kind(data, name, out)
+        if kind is None:
+            continue
+        if kind in docs:
+            out.error(data.at("kind"), f"a second file of kind {kind!r} (first: {docs[kind][0]})",
+                      "merge the two files or change one file's kind")
+            continue
+        before = len(out.diagnostics)
+        _check_schema(data, SCHEMAS[kind], out)
+        if len(out.diagnostics) == before:
+            docs[kind] = (name, data)
+        else:
+            docs[kind] = (name, None)  # type: ignore[assignment]  # present but broken
+    for kind in REQUIRED_KINDS:
+        if kind not in docs:
+            out.error(Location(str(root)), f"no file of kind {kind!r}",
+                      f"add {kind}.yaml starting with 'kind: {kind}'")
+    out.raise_if_any()
+    return docs
+
+
+def _file_kind(data: Any, name: str, out: Collector) -> str | None:
+    if not isinstance(data, Node):
+        out.error(Location(name, 1, 1), "a spec file must be a YAML mapping",
+                  "start the file with 'kind: <kind>' and key: value lines")
+        return None
+    kind = data.get("kind")
+    known = (*REQUIRED_KINDS, *OPTIONAL_KINDS)
+    if kind not in known:
+        where = data.at("kind") if "kind" in data else data.loc
+        out.error(where, f"unknown or missing file kind {kind!r}",
+                  f"set 'kind:' to one of {', '.join(known)}" + _suggest(kind, known))
+        return None
+    return kind
+
+
+def _check_schema(data: Node, schema: dict[str, Any], out: Collector) -> None:
+    validator = jsonschema.Draft202012Validator(schema)
+    for error in sorted(validator.iter_errors(data), key=lambda e: list(map(str, e.absolute_path))):
+        for loc, message, hint in _describe(error, data):
+            out.error(loc, message, hint)
+
+
+def _locate(data: Any, path: Iterable[Any]) -> Location:
+    node = data
+    loc = getattr(data, "loc", Location("<spec>"))
+    for step in path:
+        if isinstance(node, Node) and step in node:
+            loc = node.at(step)
+            node = node[step]
+        elif isinstance(node, Seq) and isinstance(step, int) and step < len(node):
+            loc = node.at(step)
+            node = node[step]
+        else:
+            break
+    return loc
+
+
+def _path_text(path: Iterable[Any]) -> str:
+    text = ""
+    for step in path:
+        text += f"[{step}]" if isinstance(step, int) else (f".{step}" if text else str(step))
+    return text or "the file"
+
+
+def _describe(error: jsonschema.ValidationError, data: Node):
+    path = list(error.absolute_path)
+    where = _path_text(path)
+    schema = error.schema
+    if error.validator == "additionalProperties" and isinstance(error.instance, Node):
+        allowed = list(schema.get("properties", {}))
+        for key in error.instance:
+            if key not in allowed:
+                yield (error.instance.key_at(key), f"unknown key {key!r} in {where}",
+                       "remove it" + _suggest(key, allowed) + f"; allowed keys: {', '.join(allowed)}")
+        return
+    loc = _locate(data, path)
+    if error.validator == "required":
+        missing = error.message.split("'")[1] if "'" in error.message else "?"
+        yield (loc, f"{where} is missing the required key {missing!r}", f"add '{missing}: ...'")
+    elif error.validator == "enum":
+        options = [str(o) for o in error.validator_value]
+        yield (loc, f"{where}: {error.instance!r} is not allowed",
+               f"use one of {', '.join(options)}" + _suggest(error.instance, options))
+    elif error.validator == "const":
+        yield (loc, f"{where} must be {error.validator_value!r}", f"write {error.validator_value!r}")
+    elif error.validator == "type":
+        want = error.validator_value
+        want = " or ".join(want) if isinstance(want, list) else want
+        yield (loc, f"{where} must be {_article(want)}, not {_yaml_type(error.instance)}",
+               f"write {_article(want)} here" + (" (quote text that YAML reads as another type)"
+                                                   if want == "string" else ""))
+    elif error.validator == "pattern":
+        if "when" in path:
+            hint = "use only 1 (working), 0 (not working) and - (irrelevant)"
+        else:
+            hint = "use lower_snake_case: a letter, then letters, digits or '_'"
+        yield (loc, f"{where}: {error.instance!r} has the wrong form", hint)
+    elif error.validator in ("minItems", "maxItems"):
+        yield (loc, f"{where}: {error.message}", "adjust the number of items")
+    elif error.validator in ("minimum", "maximum", "exclusiveMinimum"):
+        yield (loc, f"{where}: {error.message}", "use a value within the allowed range")
+    elif error.validator == "uniqueItems":
+        yield (loc, f"{where} lists an item twice", "list each item once")
+    else:
+        yield (loc, f"{where}: {error.message}", "see the schema in spec/schema/")
+
+
+def _article(word: str) -> str:
+    return ("an " if word[:1] in "aeiou" else "a ") + word
+
+
+def _yaml_type(value: Any) -> str:
+    if value is None:
+        return "empty (null)"
+    return {bool: "a boolean", int: "an integer", float: "a number", str: "text",
+            Node: "a mapping", Seq: "a list", dict: "a mapping", list: "a list"}.get(type(value), type(value).__name__)
+
+
+def _suggest(word: Any, options: Iterable[str]) -> str:
+    if not isinstance(word, str):
+        return ""
+    close = difflib.get_close_matches(word, list(options), n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+# ------------------------------------------------------------------ pass 3
+
+class _Builder:
+    """Checks meaning across files and assembles the IR (one method per file kind)."""
+
+    def __init__(self, root: Path, docs: dict[str, tuple[str, Node]]):
+        self.root = root
+        self.docs = {k: v[1] for k, v in docs.items()}
+        self.out = Collector()
+
+    # -- helpers
+    def unique(self, items: Seq, what: str, key: str = "id") -> dict[str, Node]:
+        seen: dict[str, Node] = {}
+        for item in items:
+            ident = item[key]
+            if ident in seen:
+                self.out.error(item.at(key), f"duplicate {what} id {ident!r} "
+                               f"(first at line {seen[ident].at(key).line})",
+                               "give each one a distinct id")
+            else:
+                seen[ident] = item
+        return seen
+
+    def ref(self, node: Node, key: str, known: Iterable[str], what: str, value: Any = None) -> bool:
+        value = node[key] if value is None else value
+        known = list(known)
+        if value in known:
+            return True
+        self.out.error(node.at(key), f"unknown {what} {value!r}",
+                       f"use one of {', '.join(known)}" + _suggest(value, known))
+        return False
+
+    def expression(self, node: Node, key: str, symbols: Mapping[str, E.Type],
+                   want: E.Type = E.BOOL) -> E.Expr | None:
+        text = node[key]
+        loc = node.at(key)
+        try:
+            tree = E.parse(text)
+            got = E.typecheck(tree, symbols)
+            if got != want:
+                raise E.ExprError(f"the expression is {got}, a {want} is needed", 0,
+                                  "compare it, e.g. 'x > 0'")
+            return tree
+        except E.ExprError as exc:
+            # The scalar starts at loc; a quoted scalar's text starts one column later.
+            col = loc.column + exc.pos + (1 if _quoted(text, loc, self) else 0)
+            self.out.error(Location(loc.file, loc.line, col),
+                           f"in expression {text!r}: {exc.message}", exc.hint or "fix the expression")
+            return None
+
+    # -- the whole spec
+    def build(self) -> ir.Spec:
+        mission = self.docs["mission"]
+        bus = self.bus(self.docs["bus"])
+        roles, role_ids = self.roles(self.docs["roles"])
+        regimes, regime_initial, regime_transitions = self.regimes(self.docs["regimes"], role_ids)
+        regime_ids = [r.id for r in regimes]
+        modes_doc = self.docs["modes"]
+        mode_ids = [m["id"] for m in modes_doc["modes"]]
+        channels, statuses, monitors = self.monitors(self.docs["monitors"])
+        status_ids = {s.id: s for s in statuses}
+        variables = self.variables(modes_doc)
+        guard_symbols = self.guard_symbols(variables, role_ids, regime_ids, mode_ids, statuses)
+        role_switch = self.role_switch(self.docs["roles"], role_ids, regime_ids, guard_symbols)
+        modes, triggers, transitions = self.modes(modes_doc, variables, regime_ids, guard_symbols)
+        fault_response = self.fault_response(self.docs["fault_response"], status_ids, mode_ids)
+        fmeca = self.fmeca(self.docs.get("fmeca"))
+        assumptions = self.assumptions(self.docs.get("assumptions"))
+        spacecraft = self.spacecraft(mission)
+        self.out.raise_if_any()
+        return ir.Spec(
+            name=mission["name"], title=mission.get("title", mission["name"]), source=str(self.root),
+            spacecraft=spacecraft, fd_period_s=float(mission.get("fd_period_s", 1.0)),
+            bus=bus, roles=roles, role_switch=role_switch,
+            regimes=regimes, regime_initial=regime_initial, regime_transitions=regime_transitions,
+            modes=modes, mode_initial=modes_doc["initial"],
+            boot_default_mode=modes_doc.get("boot_default_after_commissioning", modes_doc["initial"]),
+            variables=variables, triggers=triggers, mode_transitions=transitions,
+            channels=channels, statuses=statuses, monitors=monitors,
+            fault_response=fault_response, fmeca=fmeca, assumptions=assumptions,
+        )
+
+    def spacecraft(self, doc: Node) -> tuple[ir.Spacecraft, ...]:
+        self.unique(doc["spacecraft"], "spacecraft")
+        return tuple(ir.Spacecraft(s["id"], s.get("title", s["id"])) for s in doc["spacecraft"])
+
+    # -- bus
+    def bus(self, doc: Node) -> ir.Bus:
+        states = self.unique(doc["states"], "bus state")
+        self.ref(doc, "initial", states, "bus state")
+        self.ref(doc, "hosts_software", states, "bus state")
+        self.unique(doc["transitions"], "bus transition")
+        transitions = []
+        for t in doc["transitions"]:
+            self.ref(t, "from", states, "bus state")
+            self.ref(t, "to", states, "bus state")
+            self.command_naming(t)
+            transitions.append(ir.BusTransition(t["id"], t["from"], t["to"], t["trigger"], t["kind"],
+                                                tuple(float(w) for w in t.get("warning_s", ())), t.loc))
+        return ir.Bus(tuple(ir.BusState(s["id"], s.get("title", s["id"]), s.loc) for s in doc["states"]),
+                      doc["initial"], doc["hosts_software"], tuple(transitions))
+
+    def command_naming(self, t: Node) -> None:
+        """Command triggers are named cmd_*, on-board ones are not: a reader sees who acts."""
+        is_cmd = t["trigger"].startswith("cmd_")
+        if (t["kind"] == "command") != is_cmd:
+            want = "a ground command trigger named cmd_..." if t["kind"] == "command" else \
+                "an on-board trigger (names starting cmd_ are ground commands)"
+            self.out.error(t.at("trigger"), f"transition {t['id']!r} is {t['kind']} but its trigger "
+                           f"{t['trigger']!r} does not say so", f"use {want}, or fix 'kind'")
+
+    # -- roles and regimes
+    def roles(self, doc: Node) -> tuple[tuple[ir.Role, ...], list[str]]:
+        roles = self.unique(doc["roles"], "role")
+        maneuvering = [r for r in doc["roles"] if r["maneuvers"]]
+        if len(doc["roles"]) != 2 or len(maneuvering) != 1:
+            self.out.error(doc.at("roles"), "roles must be exactly one maneuvering (active) and one "
+                           "non-maneuvering (passive) role",
+                           "declare two roles, one with 'maneuvers: true' and one with 'maneuvers: false'")
+        return (tuple(ir.Role(r["id"], bool(r["maneuvers"]), r.get("title", r["id"]), r.loc)
+                      for r in doc["roles"]), list(roles))
+
+    def role_switch(self, doc: Node, role_ids, regime_ids, symbols) -> ir.RoleSwitch:
+        rs = doc["role_switch"]
+        self.ref(rs, "role_on_boot", role_ids, "role")
+        self.ref(rs, "regime_on_boot", regime_ids, "regime")
+        if not rs["demote_before_promote"]:
+            self.out.error(rs.at("demote_before_promote"),
+                           "principle 5 ([FM] Table 2) requires the active member to demote itself "
+                           "before promoting the other", "set demote_before_promote: true")
+        guard = self.expression(rs, "accept_when", symbols)
+        return ir.RoleSwitch(True, int(rs["epoch_initial"]), guard or E.Const(False),
+                             rs["accept_when"], rs["role_on_boot"], rs["regime_on_boot"], rs.loc)
+
+    def regimes(self, doc: Node, role_ids):
+        regimes = self.unique(doc["regimes"], "regime")
+        self.ref(doc, "initial", regimes, "regime")
+        out = []
+        for r in doc["regimes"]:
+            pairs = set()
+            for i, pair in enumerate(r["allowed_roles"]):
+                for role in pair:
+                    if role not in role_ids:
+                        self.out.error(r["allowed_roles"].at(i), f"unknown role {role!r}",
+                                       f"use {', '.join(role_ids)}" + _suggest(role, role_ids))
+                pairs.add(tuple(pair))
+            for a, b in sorted(pairs):
+                if (b, a) not in pairs:
+                    self.out.error(r.at("allowed_roles"), f"regime {r['id']!r} allows ({a}, {b}) but "
+                                   f"not ({b}, {a})", "role pairs are (this member, other member): "
+                                   "list both orders, the members run identical code")
+            out.append(ir.Regime(r["id"], r.get("title", r["id"]), frozenset(pairs),
+                                 bool(r["autonomous_transitions"]), bool(r["fault_response"]),
+                                 tuple(r.get("reset_on_entry", ())), r.loc))
+        self.unique(doc["transitions"], "regime transition")
+        transitions = []
+        for t in doc["transitions"]:
+            self.ref(t, "from", regimes, "regime")
+            self.ref(t, "to", regimes, "regime")
+            self.command_naming(t)
+            transitions.append(ir.RegimeTransition(t["id"], t["from"], t["to"], t["trigger"], t["kind"], t.loc))
+        return tuple(out), doc["initial"], tuple(transitions)
+
+    # -- modes
+    def variables(self, doc: Node) -> tuple[ir.Variable, ...]:
+        self.unique(doc.get("variables", Seq(doc.loc)), "variable")
+        out = []
+        for v in doc.get("variables", ()):
+            if v["type"] == "enum":
+                values = v.get("values")
+                if not values:
+                    self.out.error(v.loc, f"enum variable {v['id']!r} has no values",
+                                   "add 'values: [a, b, ...]'")
+                    continue
+                t = E.enum(*values)
+                ok = v["initial"] in values
+            elif v["type"] == "bool":
+                t, ok = E.BOOL, isinstance(v["initial"], bool)
+            else:
+                t, ok = E.INT, isinstance(v["initial"], int) and not isinstance(v["initial"], bool)
+            if not ok:
+                self.out.error(v.at("initial"), f"initial value {v['initial']!r} is not a {t}",
+                               "give an initial value of the variable's type")
+            out.append(ir.Variable(v["id"], t, v["initial"], v.loc))
+        return tuple(out)
+
+    def guard_symbols(self, variables, role_ids, regime_ids, mode_ids, statuses) -> dict[str, E.Type]:
+        symbols: dict[str, E.Type] = {v.id: v.type for v in variables}
+        symbols.update(role=E.enum(*role_ids), regime=E.enum(*regime_ids), mode=E.enum(*mode_ids))
+        for s in statuses:
+            symbols.setdefault(s.id, E.BOOL)
+        return symbols
+
+    def modes(self, doc: Node, variables, regime_ids, symbols):
+        modes = self.unique(doc["modes"], "mode")
+        self.ref(doc, "initial", modes, "mode")
+        if "boot_default_after_commissioning" in doc:
+            self.ref(doc, "boot_default_after_commissioning", modes, "mode")
+        triggers = self.unique(doc["triggers"], "trigger")
+        for t in doc["triggers"]:
+            if (t["source"] == "ground") != t["id"].startswith("cmd_"):
+                self.out.error(t.at("id"), f"trigger {t['id']!r} has source {t['source']!r}",
+                               "name ground command triggers cmd_... and on-board triggers otherwise")
+        var_types = {v.id: v.type for v in variables}
+        self.unique(doc["transitions"], "mode transition")
+        transitions = []
+        for t in doc["transitions"]:
+            built = self.mode_transition(t, modes, triggers, var_types, regime_ids, symbols)
+            if built:
+                transitions.append(built)
+        if doc.get("command_any_to_any"):
+            transitions.extend(self.any_to_any(doc, list(modes), set(triggers)))
+        self.check_overlaps(transitions, symbols)
+        out_modes = tuple(ir.Mode(m["id"], m.get("title", m["id"]), bool(m["nominal"]),
+                                  bool(m["maneuvers"]), m.loc) for m in doc["modes"])
+        out_triggers = tuple(ir.Trigger(t["id"], t["source"], t.get("title", t["id"]), t.loc)
+                             for t in doc["triggers"])
+        generated = tuple(ir.Trigger(t.trigger, "ground", f"Ground: set mode {t.target}", t.loc)
+                          for t in transitions if t.generated and t.source == out_modes[0].id)
+        return out_modes, out_triggers + generated, tuple(transitions)
+
+    def mode_transition(self, t: Node, modes, triggers, var_types, regime_ids, symbols):
+        ok = self.ref(t, "from", modes, "mode") & self.ref(t, "to", modes, "mode")
+        if not self.ref(t, "trigger", triggers, "trigger"):
+            return None
+        source = triggers[t["trigger"]]["source"]
+        want_kind = "command" if source == "ground" else "autonomous"
+        if t["kind"] != want_kind:
+            self.out.error(t.at("kind"), f"transition {t['id']!r} is {t['kind']} but trigger "
+                           f"{t['trigger']!r} comes from the {source}", f"set 'kind: {want_kind}'")
+            ok = False
+        regimes = t.get("regimes", Seq(t.loc))
+        for i, r in enumerate(regimes):
+            if r not in regime_ids:
+                self.out.error(regimes.at(i), f"unknown regime {r!r}",
+                               f"use one of {', '.join(regime_ids)}" + _suggest(r, regime_ids))
+                ok = False
+        if t["kind"] == "command" and regimes:
+            self.out.error(t.at("regimes"), "a command transition applies in every regime",
+                           "remove 'regimes' (the ground can command in any regime)")
+            ok = False
+        if t["kind"] == "autonomous" and not regimes:
+            self.out.error(t.at("kind"), f"autonomous transition {t['id']!r} names no regime",
+                           "add 'regimes: [...]' listing where it may fire")
+            ok = False
+        guard = None
+        if "guard" in t:
+            guard = self.expression(t, "guard", symbols)
+            ok = ok and guard is not None
+        sets = []
+        for var, value in t.get("sets", {}).items():
+            if var not in var_types:
+                self.out.error(t["sets"].key_at(var), f"unknown variable {var!r}",
+                               f"declare it under 'variables' or use one of {', '.join(var_types)}"
+                               + _suggest(var, var_types))
+                ok = False
+            elif not _fits(value, var_types[var]):
+                self.out.error(t["sets"].at(var), f"{value!r} is not a value of {var} ({var_types[var]})",
+                               "assign a value of the variable's type")
+                ok = False
+            else:
+                sets.append((var, value))
+        if not ok:
+            return None
+        return ir.ModeTransition(t["id"], t["from"], t["to"], t["trigger"], t["kind"], guard,
+                                 t.get("guard", ""), tuple(sorted(sets)), frozenset(regimes),
+                                 t.get("cite", ""), False, t.loc)
+
+    def any_to_any(self, doc: Node, mode_ids: list[str], trigger_ids: set[str]):
+        loc = doc.at("command_any_to_any")
+        out = []
+        for target in mode_ids:
+            trig = f"cmd_mode_{target}"
+            if trig in trigger_ids:
+                self.out.error(loc, f"trigger {trig!r} is generated by command_any_to_any",
+                               "rename the declared trigger")
+            for source in mode_ids:
+                if source != target:
+                    out.append(ir.ModeTransition(f"cmd_{source}_to_{target}", source, target, trig,
+                                                 "command", None, "", (), frozenset(),
+                                                 "[CONOPS] 'it is always possible to command a "
+                                                 "transition between any two modes'", True, loc))
+        return out
+
+    def check_overlaps(self, transitions, symbols) -> None:
+        for a, b, witness in find_overlaps(transitions, symbols):
+            shown = ", ".join(f"{k}={v}" for k, v in witness.items()) or "always"
+            self.out.error(b.loc, f"transitions {a.id!r} and {b.id!r} from {a.source!r} on "
+                           f"{a.trigger!r} can both be enabled ({shown})",
+                           "make their guards exclusive, e.g. add 'and not (...)' to one")
+
+    # -- fault detection
+    def monitors(self, doc: Node):
+        channels = self.unique(doc["channels"], "channel")
+        statuses = self.unique(doc["statuses"], "status")
+        for ident in set(channels) & set(statuses):
+            self.out.error(statuses[ident].at("id"), f"{ident!r} is both a channel and a status",
+                           "rename one of them")
+        out_channels = []
+        for c in doc["channels"]:
+            t = {"bool": E.BOOL, "int": E.INT, "float": E.FLOAT}[c["type"]]
+            if not _fits(c["nominal"], t):
+                self.out.error(c.at("nominal"), f"nominal value {c['nominal']!r} is not a {t}",
+                               "give a nominal value of the channel's type")
+            nominal = float(c["nominal"]) if t == E.FLOAT and _fits(c["nominal"], t) else c["nominal"]
+            out_channels.append(ir.Channel(c["id"], t, c.get("unit", ""), c["source"], nominal,
+                                           c.get("title", c["id"]), c.loc))
+        out_statuses = []
+        for s in doc["statuses"]:
+            if s["group"] == "subsystem" and ("subsystem" not in s or "error" not in s):
+                self.out.error(s.loc, f"subsystem status {s['id']!r} needs 'subsystem' and 'error'",
+                               "add e.g. 'subsystem: prop, error: hw'")
+            out_statuses.append(ir.Status(s["id"], s["group"], s["polarity"], s.get("title", s["id"]),
+                                          s.get("subsystem", ""), s.get("error", ""), s.loc))
+        symbols: dict[str, E.Type] = {c.id: c.type for c in out_channels}
+        symbols.update({s: E.BOOL for s in statuses})
+        monitored: dict[str, Node] = {}
+        monitors = []
+        for m in doc["monitors"]:
+            if not self.ref(m, "status", statuses, "status"):
+                continue
+            if m["status"] in monitored:
+                self.out.error(m.at("status"), f"status {m['status']!r} is diagnosed twice "
+                               f"(first at line {monitored[m['status']].at('status').line})",
+                               "merge the conditions into one monitor")
+                continue
+            monitored[m["status"]] = m
+            conds = [self.condition(c, symbols, channels) for c in m["conditions"]]
+            if all(conds):
+                monitors.append(ir.Monitor(m["status"], m["combine"], tuple(conds), m.loc))
+        for ident, s in statuses.items():
+            if ident not in monitored:
+                self.out.error(s.at("id"), f"status {ident!r} has no monitor, so it can never be "
+                               "diagnosed", "add a monitor for it under 'monitors'")
+        ordered = self.order_monitors(monitors, statuses)
+        return tuple(out_channels), tuple(out_statuses), ordered
+
+    def condition(self, c: Node, symbols, channels) -> ir.Condition | None:
+        has_row = any(k in c for k in ("channel", "compare", "value"))
+        if has_row == ("when" in c):
+            self.out.error(c.loc, "a condition is either 'channel'/'compare'/'value' (a Table 3 row) "
+                           "or 'when' (an expression)", "keep one of the two forms")
+            return None
+        persistence = float(c["persistence_s"])
+        if "when" in c:
+            tree = self.expression(c, "when", symbols)
+            return tree and ir.Condition(tree, c["when"], persistence, cite=c.get("cite", ""), loc=c.loc)
+        missing = [k for k in ("channel", "compare", "value") if k not in c]
+        if missing:
+            self.out.error(c.loc, f"condition is missing {', '.join(missing)}",
+                           "a Table 3 row needs channel, compare and value")
+            return None
+        if not self.ref(c, "channel", symbols, "channel or status"):
+            return None
+        ctype = symbols[c["channel"]]
+        value = c["value"]
+        if ctype == E.BOOL and (not isinstance(value, bool) or c["compare"] not in ("==", "!=")):
+            self.out.error(c.at("value"), f"{c['channel']!r} is boolean: compare it with '==' to true or false",
+                           "write compare: '==', value: true (or false)")
+            return None
+        if ctype.numeric and not _fits(value, E.FLOAT):
+            self.out.error(c.at("value"), f"{c['channel']!r} is a number; {value!r} is not",
+                           "write a numeric threshold")
+            return None
+        tree = E.Compare(c["compare"], E.Var(c["channel"]), E.Const(value))
+        return ir.Condition(tree, E.render(tree), persistence, c["channel"], c["compare"], value,
+                            c.get("cite", ""), c.loc)
+
+    def order_monitors(self, monitors, statuses) -> tuple[ir.Monitor, ...]:
+        """Order monitors so a status is diagnosed before any monitor that reads it; reject cycles."""
+        by_status = {m.status: m for m in monitors}
+        deps = {m.status: {n for c in m.conditions for n in E.names(c.expr) if n in statuses}
+                for m in monitors}
+        ordered: list[ir.Monitor] = []
+        state: dict[str, int] = {}
+
+        def visit(s: str, chain: list[str]) -> None:
+            if state.get(s) == 2 or s not in by_status:
+                return
+            if state.get(s) == 1:
+                cycle = " -> ".join(chain[chain.index(s):] + [s])
+                self.out.error(by_status[s].loc, f"monitors depend on each other in a cycle: {cycle}",
+                               "break the cycle: a status cannot depend on itself")
+                return
+            state[s] = 1
+            for d in sorted(deps[s]):
+                visit(d, chain + [s])
+            state[s] = 2
+            ordered.append(by_status[s])
+
+        for m in monitors:
+            visit(m.status, [])
+        return tuple(ordered)
+
+    # -- fault response
+    def fault_response(self, doc: Node, statuses: dict[str, ir.Status], mode_ids) -> ir.FaultResponse:
+        l3 = doc["l3"]
+        if self.ref(l3, "status", statuses, "status") and statuses[l3["status"]].polarity != "fault":
+            self.out.error(l3.at("status"), "the L3 status must be a fault status (true = risk)",
+                           "use a status with polarity: fault")
+        l1 = doc["l1"]
+        rules = []
+        self.unique(l1["rules"], "L1 rule", key="status")
+        for r in l1["rules"]:
+            if not self.ref(r, "status", statuses, "status"):
+                continue
+            s = statuses[r["status"]]
+            if s.group != "subsystem":
+                self.out.error(r.at("status"), f"L1 acts on subsystem statuses; {s.id!r} is a {s.group} status",
+                               "L1 rules name a subsystem HW/SW error")
+            elif s.subsystem != r["subsystem"]:
+                self.out.error(r.at("subsystem"), f"{s.id!r} belongs to subsystem {s.subsystem!r}",
+                               f"write subsystem: {s.subsystem}")
+            rules.append(ir.L1Rule(r["status"], r["subsystem"], r["action"], r.loc))
+        table = doc["l2_table"]
+        inputs = table["inputs"]
+        seen = set()
+        for i, name in enumerate(inputs):
+            if name not in statuses:
+                self.out.error(inputs.at(i), f"unknown status {name!r}",
+                               "the L2 inputs are formation statuses" + _suggest(name, statuses))
+            elif statuses[name].polarity != "working" or statuses[name].group != "formation":
+                self.out.error(inputs.at(i), f"L2 input {name!r} must be a formation status with "
+                               "polarity: working (1 = working)", "use a formation status")
+            if name in seen:
+                self.out.error(inputs.at(i), f"L2 input {name!r} listed twice", "list each input once")
+            seen.add(name)
+        rows = []
+        for i, row in enumerate(table["rows"], start=1):
+            pattern = row["when"]
+            if len(pattern) != len(inputs):
+                self.out.error(row.at("when"), f"L2 row {i} pattern {pattern!r} has {len(pattern)} "
+                               f"characters for {len(inputs)} inputs",
+                               f"write one of 1/0/- per input: {', '.join(inputs)}")
+                continue
+            rows.append(ir.L2Row(i, pattern, row["if_active"], row["if_passive"], row["mode"],
+                                 int(row["priority"]), row.loc))
+        return ir.FaultResponse(
+            tuple(doc["order"]), doc["offnominal_gate"],
+            ir.L1(int(l1["power_cycle_limit"]), int(l1["priority"]), tuple(rules)),
+            ir.L2Table(tuple(inputs), tuple(rows), table.loc),
+            ir.L3(l3["status"], l3["if_active"], l3["if_passive"], int(l3["priority"]), l3.loc))
+
+    # -- FMECA and assumptions
+    def fmeca(self, doc: Node | None) -> tuple[ir.FmecaMatrix, ...]:
+        if doc is None:
+            return ()
+        self.unique(doc["matrices"], "FMECA matrix")
+        out = []
+        for m in doc["matrices"]:
+            self.unique(m["scenarios"], "FMECA scenario")
+            scenarios = []
+            for s in m["scenarios"]:
+                product = s["severity"] * s["likelihood"] * s["observability"]
+                if product != s["rpn"]:
+                    self.out.error(s.at("rpn"), f"scenario {s['id']}: RPN {s['rpn']} is not severity x "
+                                   f"likelihood x observability = {product}",
+                                   f"write rpn: {product}, or correct the ratings")
+                faults = None
+                if s["faults"] is not None:
+                    faults = []
+                    for f in s["faults"]:
+                        self.ref(f, "function", m["functions"], "function")
+                        self.ref(f, "member", [*m["members"], "either"], "member")
+                        faults.append(ir.FmecaFault(f["function"], f["member"], f["onset"], f.get("cause", "")))
+                    faults = tuple(faults)
+                scenarios.append(ir.FmecaScenario(str(s["id"]), s["severity"], s["likelihood"],
+                                                  s["observability"], s["rpn"], faults,
+                                                  s.get("stated", ""), s.loc))
+            out.append(ir.FmecaMatrix(m["id"], m.get("cite", ""), tuple(m["functions"]),
+                                      tuple(m["members"]), tuple(scenarios)))
+        return tuple(out)
+
+    def assumptions(self, doc: Node | None) -> tuple[ir.Assumption, ...]:
+        if doc is None:
+            return ()
+        self.unique(doc["assumptions"], "assumption")
+        return tuple(ir.Assumption(a["id"], " ".join(a["text"].split()), a.get("cite", ""), a.loc)
+                     for a in doc["assumptions"])
+
+
+def _fits(value: Any, t: E.Type) -> bool:
+    if t == E.BOOL:
+        return isinstance(value, bool)
+    if t == E.INT:
+        return isinstance(value, int) and not isinstance(value, bool)
+    if t == E.FLOAT:
+        return isinstance(value, (int, float)) and not isinstance(value, bool)
+    if t.kind == "enum":
+        return value in t.values
+    return False
+
+
+def _quoted(text: str, loc: Location, builder: _Builder) -> bool:
+    """Whether the scalar at ``loc`` is written quoted (its text then starts one column later)."""
+    try:
+        line = Path(loc.file).read_text(encoding="utf-8").splitlines()[loc.line - 1]
+    except (OSError, IndexError):
+        return False
+    return line[loc.column - 1:loc.column] in ("'", '"')

@@ -1,0 +1,217 @@
+"""JSON Schemas of the spec files, one per ``kind``.
+
+These are the structural rules (which keys, which types, which fixed vocabularies); the loader
+checks meaning (names that must exist, patterns that must fit the table) afterwards. The same
+schemas are written to ``spec/schema/`` by ``visors-logic schema`` so editors validate a spec as
+it is typed; a test keeps those files identical to this module.
+"""
+from __future__ import annotations
+
+import json
+from typing import Any
+
+DRAFT = "https://json-schema.org/draft/2020-12/schema"
+ID = {"type": "string", "pattern": "^[a-z][a-z0-9_]*$"}
+TEXT = {"type": "string"}
+CITE = {"type": "string", "description": "Paper and figure/table this entry encodes."}
+ID_LIST = {"type": "array", "items": ID}
+KIND = {"type": "string", "enum": ["autonomous", "command"]}
+NUMBER = {"type": "number"}
+SCALAR = {"type": ["boolean", "number", "string"]}
+
+
+def obj(properties: dict[str, Any], required: list[str], description: str = "") -> dict[str, Any]:
+    schema: dict[str, Any] = {
+        "type": "object",
+        "properties": properties,
+        "required": required,
+        "additionalProperties": False,
+    }
+    if description:
+        schema["description"] = description
+    return schema
+
+
+def array(items: dict[str, Any], min_items: int = 0) -> dict[str, Any]:
+    schema: dict[str, Any] = {"type": "array", "items": items}
+    if min_items:
+        schema["minItems"] = min_items
+    return schema
+
+
+def _file(kind: str, properties: dict[str, Any], required: list[str], title: str) -> dict[str, Any]:
+    schema = obj({"kind": {"const": kind}, **properties}, ["kind", *required])
+    return {"$schema": DRAFT, "$id": f"visors-logic/{kind}.schema.json", "title": title, **schema}
+
+
+MISSION = _file("mission", {
+    "name": ID,
+    "title": TEXT,
+    "description": TEXT,
+    "spacecraft": array(obj({"id": ID, "title": TEXT}, ["id"]), 1),
+    "fd_period_s": {"type": "number", "exclusiveMinimum": 0},
+    "references": array(obj({"id": {"type": "string"}, "title": TEXT}, ["id", "title"])),
+}, ["name", "spacecraft"], "Mission: name, spacecraft and references")
+
+TRANSITION_BASE = {"id": ID, "from": ID, "to": ID, "trigger": ID, "kind": KIND, "cite": CITE}
+
+BUS = _file("bus", {
+    "states": array(obj({"id": ID, "title": TEXT}, ["id"]), 1),
+    "initial": ID,
+    "hosts_software": ID,
+    "transitions": array(obj({
+        **TRANSITION_BASE,
+        "warning_s": array({"type": "number", "minimum": 0}),
+    }, ["id", "from", "to", "trigger", "kind"])),
+}, ["states", "initial", "hosts_software", "transitions"], "Spacecraft bus states")
+
+ROLES = _file("roles", {
+    "roles": array(obj({"id": ID, "maneuvers": {"type": "boolean"}, "title": TEXT},
+                       ["id", "maneuvers"]), 2),
+    "role_switch": obj({
+        "demote_before_promote": {"type": "boolean"},
+        "epoch_initial": {"type": "integer", "minimum": 0},
+        "accept_when": {"type": "string", "description": "Guard expression for accepting a role-switch command."},
+        "role_on_boot": ID,
+        "regime_on_boot": ID,
+    }, ["demote_before_promote", "epoch_initial", "accept_when", "role_on_boot", "regime_on_boot"]),
+}, ["roles", "role_switch"], "Formation roles and the role-switch protocol")
+
+REGIMES = _file("regimes", {
+    "regimes": array(obj({
+        "id": ID,
+        "title": TEXT,
+        "allowed_roles": array({"type": "array", "items": ID, "minItems": 2, "maxItems": 2}, 1),
+        "autonomous_transitions": {"type": "boolean"},
+        "fault_response": {"type": "boolean"},
+        "reset_on_entry": array({"type": "string", "enum": ["power_cycle_counters", "cam_done", "episode_priority"]}),
+    }, ["id", "allowed_roles", "autonomous_transitions", "fault_response"]), 1),
+    "initial": ID,
+    "transitions": array(obj(TRANSITION_BASE, ["id", "from", "to", "trigger", "kind"])),
+}, ["regimes", "initial", "transitions"], "Operating regimes")
+
+MODES = _file("modes", {
+    "modes": array(obj({"id": ID, "title": TEXT, "nominal": {"type": "boolean"},
+                        "maneuvers": {"type": "boolean"}}, ["id", "nominal", "maneuvers"]), 1),
+    "initial": ID,
+    "boot_default_after_commissioning": ID,
+    "variables": array(obj({
+        "id": ID,
+        "type": {"type": "string", "enum": ["bool", "int", "enum"]},
+        "values": ID_LIST,
+        "initial": SCALAR,
+    }, ["id", "type", "initial"])),
+    "triggers": array(obj({"id": ID, "source": {"type": "string", "enum": ["ground", "autonomous"]},
+                           "title": TEXT}, ["id", "source"])),
+    "command_any_to_any": {"type": "boolean"},
+    "transitions": array(obj({
+        **TRANSITION_BASE,
+        "guard": {"type": "string"},
+        "sets": {"type": "object", "additionalProperties": SCALAR},
+        "regimes": ID_LIST,
+    }, ["id", "from", "to", "trigger", "kind"])),
+}, ["modes", "initial", "triggers", "transitions"], "Payload mission modes and their transitions")
+
+CONDITION = obj({
+    "channel": ID,
+    "compare": {"type": "string", "enum": ["==", "!=", "<", "<=", ">", ">="]},
+    "value": SCALAR,
+    "when": {"type": "string", "description": "A general condition expression (instead of channel/compare/value)."},
+    "persistence_s": {"type": "number", "minimum": 0},
+    "cite": CITE,
+}, ["persistence_s"])
+
+MONITORS = _file("monitors", {
+    "channels": array(obj({
+        "id": ID,
+        "type": {"type": "string", "enum": ["bool", "int", "float"]},
+        "unit": TEXT,
+        "source": {"type": "string", "enum": ["local", "remote"]},
+        "nominal": SCALAR,
+        "title": TEXT,
+    }, ["id", "type", "source", "nominal"])),
+    "statuses": array(obj({
+        "id": ID,
+        "group": {"type": "string", "enum": ["subsystem", "formation", "safety"]},
+        "polarity": {"type": "string", "enum": ["fault", "working"]},
+        "subsystem": ID,
+        "error": {"type": "string", "enum": ["hw", "sw"]},
+        "title": TEXT,
+    }, ["id", "group", "polarity"]), 1),
+    "monitors": array(obj({
+        "status": ID,
+        "combine": {"type": "string", "enum": ["or", "and"]},
+        "conditions": array(CONDITION, 1),
+    }, ["status", "combine", "conditions"])),
+}, ["channels", "statuses", "monitors"], "Fault detection: channels, statuses, monitors")
+
+ROLE_RESPONSE = {"type": "string", "enum": ["send_switch", "recv_switch", "no_switch"]}
+MODE_RESPONSE = {"type": "string", "enum": ["revert_to_standby", "switch_to_safe", "no_mode_switch"]}
+L3_RESPONSE = {"type": "string", "enum": ["escape", "switch_to_safe", "no_mode_switch"]}
+PRIORITY = {"type": "integer", "minimum": 0}
+
+FAULT_RESPONSE = _file("fault_response", {
+    "order": {"type": "array", "items": {"type": "string", "enum": ["L1", "L2", "L3"]},
+              "minItems": 3, "maxItems": 3, "uniqueItems": True},
+    "offnominal_gate": {"type": "string", "enum": ["at_least", "higher"]},
+    "l3": obj({"status": ID, "if_active": L3_RESPONSE, "if_passive": L3_RESPONSE,
+               "priority": PRIORITY}, ["status", "if_active", "if_passive", "priority"]),
+    "l1": obj({
+        "power_cycle_limit": {"type": "integer", "minimum": 0},
+        "priority": PRIORITY,
+        "rules": array(obj({"status": ID, "subsystem": ID,
+                            "action": {"type": "string", "enum": ["turn_off", "power_cycle"]}},
+                           ["status", "subsystem", "action"])),
+    }, ["power_cycle_limit", "priority", "rules"]),
+    "l2_table": obj({
+        "inputs": array(ID, 1),
+        "rows": array(obj({
+            "when": {"type": "string", "pattern": "^[01-]+$"},
+            "if_active": ROLE_RESPONSE,
+            "if_passive": ROLE_RESPONSE,
+            "mode": MODE_RESPONSE,
+            "priority": PRIORITY,
+        }, ["when", "if_active", "if_passive", "mode", "priority"]), 1),
+    }, ["inputs", "rows"]),
+}, ["order", "offnominal_gate", "l3", "l1", "l2_table"], "Fault response: L1, L2 table, L3")
+
+RATING = {"type": "integer", "minimum": 1, "maximum": 5}
+
+FMECA = _file("fmeca", {
+    "matrices": array(obj({
+        "id": ID,
+        "cite": CITE,
+        "functions": ID_LIST,
+        "members": ID_LIST,
+        "scenarios": array(obj({
+            "id": {"type": "string"},
+            "severity": RATING,
+            "likelihood": RATING,
+            "observability": RATING,
+            "rpn": {"type": "integer", "minimum": 1, "maximum": 125},
+            "faults": {"type": ["array", "null"], "items": obj({
+                "function": ID, "member": ID,
+                "onset": {"type": "string", "enum": ["sudden", "warning", "unknown"]},
+                "cause": ID}, ["function", "member", "onset"])},
+            "stated": TEXT,
+        }, ["id", "severity", "likelihood", "observability", "rpn", "faults"]), 1),
+    }, ["id", "functions", "members", "scenarios"])),
+}, ["matrices"], "FMECA matrices")
+
+ASSUMPTIONS = _file("assumptions", {
+    "assumptions": array(obj({"id": {"type": "string", "pattern": "^[a-z][a-z0-9_]*(\\.[a-z][a-z0-9_]*)*$"},
+                              "text": TEXT, "cite": CITE}, ["id", "text"])),
+}, ["assumptions"], "Environment assumptions the proofs may use")
+
+SCHEMAS: dict[str, dict[str, Any]] = {
+    "mission": MISSION, "bus": BUS, "roles": ROLES, "regimes": REGIMES, "modes": MODES,
+    "monitors": MONITORS, "fault_response": FAULT_RESPONSE, "fmeca": FMECA,
+    "assumptions": ASSUMPTIONS,
+}
+REQUIRED_KINDS = ("mission", "bus", "roles", "regimes", "modes", "monitors", "fault_response")
+OPTIONAL_KINDS = ("fmeca", "assumptions")
+
+
+def schema_text(kind: str) -> str:
+    """The schema of ``kind`` as the JSON text shipped in ``spec/schema/``."""
+    return json.dumps(SCHEMAS[kind], indent=2, sort_keys=True) + "\n"
