@@ -1,0 +1,367 @@
+"""Fast relative-motion model on quasi-nonsingular relative orbital elements (ROE).
+
+State: x = (da, dlambda, dex, dey, dix, diy), dimensionless (see elements.py); a_c * x in metres.
+The chief is described by *mean* nonsingular elements (a, e_x, e_y, i, RAAN, u) at an epoch.
+
+Models (all first order in the ROE, for near-circular chiefs):
+
+* Secular propagation: the J2 state transition matrix of Koenig, Guffanti & D'Amico, "New State
+  Transition Matrices for Spacecraft Relative Motion in Perturbed Orbits", JGCD 40(7), 2017,
+  Appendix A, eq. (A6) (quasi-nonsingular ROE, arbitrary chief eccentricity, mean elements).
+  It contains the Keplerian drift dlambda' = -3/2 n da, the rotation of the relative
+  e-vector at the perigee rate w' = kappa (5 cos^2 i - 1), the drift diy' = 2 kappa sin^2 i dix
+  from differential nodal regression, and the J2 couplings of da and dix into dlambda.
+  kappa = 3/4 J2 R_E^2 sqrt(mu) / (a^(7/2) eta^4) = 3/4 n J2 (R_E/a)^2 / eta^4.
+* Differential drag: a constant rate of da, d(da)/dt = -(B_d - B_c) rho v F (F: atmosphere
+  co-rotation factor), entering like Koenig et al.'s augmented drag state: it integrates into da
+  and, through the same couplings as da, quadratically into dlambda (and e/i-vector terms).
+* ROE -> RTN: the linear near-circular map (D'Amico 2010 thesis eq. 2.14-2.15)
+      r_R/a = da - dex cos u - dey sin u          v_R/(a n) = dex sin u - dey cos u
+      r_T/a = dlambda + 2 dex sin u - 2 dey cos u v_T/(a n) = -3/2 da + 2 dex cos u + 2 dey sin u
+      r_N/a = dix sin u - diy cos u               v_N/(a n) = dix cos u + diy sin u
+  with u the chief's mean argument of latitude (the -3/2 n da t along-track drift lives in
+  dlambda(t)). Neglects terms of order e_c * |x| and |x|^2.
+* Impulses: Gauss variational equations for near-circular orbits (D'Amico 2010 eq. 2.38),
+  dv = (dv_R, dv_T, dv_N) applied by the deputy at argument of latitude u, v = n a:
+      da = 2 dv_T / v            dlambda = -2 dv_R / v
+      dex = (sin u dv_R + 2 cos u dv_T) / v     dey = (-cos u dv_R + 2 sin u dv_T) / v
+      dix = cos u dv_N / v       diy = sin u dv_N / v
+  These signs were checked against the truth model (tests/sim/test_roe.py).
+
+Mean ROE from a truth trajectory: mean_state_by_averaging() averages osculating elements over
+one nodal period, which removes the first-order J2 short-period terms (their orbit average is
+zero) without needing an analytical osculating-to-mean theory.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .constants import (J2_EARTH, MU_EARTH_M3_S2, OMEGA_EARTH_RAD_S, R_EARTH_M, VALLADO_ATMOSPHERE,
+                        ExponentialAtmosphere)
+from .elements import (A, EX, EY, INC, RAAN, TWO_PI, U, mean_motion, roe_from_nonsingular,
+                       state_to_nonsingular)
+
+
+@dataclass(frozen=True)
+class ChiefOrbit:
+    """Mean nonsingular elements of the chief at the model epoch (SI units, radians)."""
+
+    a_m: float
+    e_x: float
+    e_y: float
+    i_rad: float
+    raan_rad: float
+    u_rad: float
+
+    @classmethod
+    def from_array(cls, elements: np.ndarray) -> "ChiefOrbit":
+        """From (a, e_x, e_y, i, RAAN, u)."""
+        oe = np.asarray(elements, dtype=float).reshape(6)
+        return cls(*(float(v) for v in oe))
+
+    def as_array(self) -> np.ndarray:
+        """(a, e_x, e_y, i, RAAN, u)."""
+        return np.array([self.a_m, self.e_x, self.e_y, self.i_rad, self.raan_rad, self.u_rad])
+
+    @property
+    def eccentricity(self) -> float:
+        return math.hypot(self.e_x, self.e_y)
+
+    @property
+    def mean_motion_rad_s(self) -> float:
+        return float(mean_motion(self.a_m))
+
+
+@dataclass(frozen=True)
+class J2Factors:
+    """Orbit factors of Koenig et al. (2017) eqs. (14)-(16) for a chief (a, e, i)."""
+
+    n: float      # Keplerian mean motion [rad/s]
+    kappa: float  # 3/4 J2 R^2 sqrt(mu) / (a^(7/2) eta^4) [rad/s]
+    eta: float    # sqrt(1 - e^2)
+    cos_i: float
+    sin_i: float
+
+    @classmethod
+    def of(cls, a_m: float, e: float, i_rad: float, mu: float = MU_EARTH_M3_S2,
+           r_earth_m: float = R_EARTH_M, j2: float = J2_EARTH) -> "J2Factors":
+        eta = math.sqrt(1.0 - e * e)
+        kappa = 0.75 * j2 * r_earth_m ** 2 * math.sqrt(mu) / (a_m ** 3.5 * eta ** 4)
+        return cls(math.sqrt(mu / a_m ** 3), kappa, eta, math.cos(i_rad), math.sin(i_rad))
+
+    @property
+    def P(self) -> float:
+        return 3.0 * self.cos_i ** 2 - 1.0
+
+    @property
+    def Q(self) -> float:
+        return 5.0 * self.cos_i ** 2 - 1.0
+
+    @property
+    def S(self) -> float:
+        return 2.0 * self.sin_i * self.cos_i
+
+    @property
+    def T(self) -> float:
+        return self.sin_i ** 2
+
+    @property
+    def raan_rate(self) -> float:
+        """Secular nodal rate dRAAN/dt = -2 kappa cos i = -3/2 n J2 (R/p)^2 cos i [rad/s]."""
+        return -2.0 * self.kappa * self.cos_i
+
+    @property
+    def argp_rate(self) -> float:
+        """Secular perigee rate d(omega)/dt = kappa (5 cos^2 i - 1) [rad/s]."""
+        return self.kappa * self.Q
+
+    @property
+    def mean_anomaly_rate(self) -> float:
+        """Secular dM/dt = n + kappa eta (3 cos^2 i - 1) [rad/s]."""
+        return self.n + self.kappa * self.eta * self.P
+
+    @property
+    def arg_latitude_rate(self) -> float:
+        """Secular du/dt = dM/dt + d(omega)/dt [rad/s]."""
+        return self.mean_anomaly_rate + self.argp_rate
+
+
+def nodal_period(a_m: float, e: float, i_rad: float) -> float:
+    """Draconitic period 2 pi / (du/dt) [s] under first-order secular J2 (mean elements)."""
+    return TWO_PI / J2Factors.of(a_m, e, i_rad).arg_latitude_rate
+
+
+def decay_rate(a_m: float, i_rad: float, ballistic_m2_kg: float,
+               atmosphere: ExponentialAtmosphere = VALLADO_ATMOSPHERE,
+               mu: float = MU_EARTH_M3_S2, r_earth_m: float = R_EARTH_M,
+               earth_rotation_rad_s: float = OMEGA_EARTH_RAD_S) -> float:
+    """Mean semi-major-axis decay da/dt [m/s] of a circular orbit under drag.
+
+    From dE/dt = v . a_drag with a_drag = -1/2 B rho |v_rel| v_rel: da/dt = -B rho sqrt(mu a) F,
+    where F = (1 - w_E a cos i / v)^2 accounts (to first order in w_E a / v ~ 0.07) for the
+    co-rotating atmosphere (about 1.018 for a sun-synchronous orbit). rho is taken at the mean
+    altitude a - R_E.
+    """
+    v = math.sqrt(mu / a_m)
+    wind = (1.0 - earth_rotation_rad_s * a_m * math.cos(i_rad) / v) ** 2
+    rho = float(atmosphere.density(a_m - r_earth_m))
+    return -ballistic_m2_kg * rho * math.sqrt(mu * a_m) * wind
+
+
+def differential_drag_rate(a_m: float, i_rad: float, ballistic_chief_m2_kg: float,
+                           ballistic_deputy_m2_kg: float,
+                           atmosphere: ExponentialAtmosphere = VALLADO_ATMOSPHERE) -> float:
+    """d(da)/dt [1/s] of the dimensionless relative semi-major axis from differential drag.
+
+    da = (a_d - a_c)/a_c, so to first order d(da)/dt = (a_d' - a_c')/a_c
+    = -(B_d - B_c) rho v F (see decay_rate).
+    """
+    return (decay_rate(a_m, i_rad, ballistic_deputy_m2_kg, atmosphere)
+            - decay_rate(a_m, i_rad, ballistic_chief_m2_kg, atmosphere)) / a_m
+
+
+@dataclass(frozen=True)
+class RelativeOrbitModel:
+    """Secular ROE dynamics about a given mean chief orbit (see module docstring).
+
+    da_rate_per_s: differential-drag rate of da (differential_drag_rate); chief_a_rate_m_s: the
+    chief's own decay (decay_rate), which only slows the chief's phase u(t) (quadratic term) and
+    shrinks a(t) for the metric map.
+    """
+
+    chief: ChiefOrbit
+    j2: bool = True
+    da_rate_per_s: float = 0.0
+    chief_a_rate_m_s: float = 0.0
+
+    @property
+    def factors(self) -> J2Factors:
+        c = self.chief
+        return J2Factors.of(c.a_m, c.eccentricity, c.i_rad)
+
+    def chief_at(self, dt_s: np.ndarray | float) -> np.ndarray:
+        """Mean chief nonsingular elements [K, 6] at epoch + dt_s."""
+        tau = np.atleast_1d(np.asarray(dt_s, dtype=float))
+        c, f = self.chief, self.factors
+        argp_rate = f.argp_rate if self.j2 else 0.0
+        raan_rate = f.raan_rate if self.j2 else 0.0
+        u_rate = f.arg_latitude_rate if self.j2 else f.n
+        rot = argp_rate * tau
+        cos_r, sin_r = np.cos(rot), np.sin(rot)
+        a_dot_rel = self.chief_a_rate_m_s / c.a_m
+        out = np.empty(tau.shape + (6,))
+        out[..., A] = c.a_m + self.chief_a_rate_m_s * tau
+        out[..., EX] = c.e_x * cos_r - c.e_y * sin_r
+        out[..., EY] = c.e_x * sin_r + c.e_y * cos_r
+        out[..., INC] = c.i_rad
+        out[..., RAAN] = (c.raan_rad + raan_rate * tau) % TWO_PI
+        out[..., U] = (c.u_rad + u_rate * tau - 0.75 * f.n * a_dot_rel * tau * tau) % TWO_PI
+        return out
+
+    def stm(self, dt_s: np.ndarray | float) -> np.ndarray:
+        """State transition matrices [K, 6, 6] of the ROE over dt_s (Koenig et al. eq. A6)."""
+        tau = np.atleast_1d(np.asarray(dt_s, dtype=float))
+        f = self.factors
+        phi = np.zeros(tau.shape + (6, 6))
+        for k in range(6):
+            phi[..., k, k] = 1.0
+        if not self.j2:
+            phi[..., 1, 0] = -1.5 * f.n * tau
+            return phi
+        c = self.chief
+        kap, eta = f.kappa, f.eta
+        big_e, big_f, big_g = 1.0 + eta, 4.0 + 3.0 * eta, 1.0 / eta ** 2
+        P, Q, S, T = f.P, f.Q, f.S, f.T
+        rot = f.argp_rate * tau
+        cos_r, sin_r = np.cos(rot), np.sin(rot)
+        exi, eyi = c.e_x, c.e_y
+        exf = exi * cos_r - eyi * sin_r
+        eyf = exi * sin_r + eyi * cos_r
+        kt = kap * tau
+        phi[..., 1, 0] = -(1.5 * f.n + 3.5 * kap * big_e * P) * tau
+        phi[..., 1, 2] = kt * exi * big_f * big_g * P
+        phi[..., 1, 3] = kt * eyi * big_f * big_g * P
+        phi[..., 1, 4] = -kt * big_f * S
+        phi[..., 2, 0] = 3.5 * kt * eyf * Q
+        phi[..., 2, 2] = cos_r - 4.0 * kt * exi * eyf * big_g * Q
+        phi[..., 2, 3] = -sin_r - 4.0 * kt * eyi * eyf * big_g * Q
+        phi[..., 2, 4] = 5.0 * kt * eyf * S
+        phi[..., 3, 0] = -3.5 * kt * exf * Q
+        phi[..., 3, 2] = sin_r + 4.0 * kt * exi * exf * big_g * Q
+        phi[..., 3, 3] = cos_r + 4.0 * kt * eyi * exf * big_g * Q
+        phi[..., 3, 4] = -5.0 * kt * exf * S
+        phi[..., 5, 0] = 3.5 * kt * S
+        phi[..., 5, 2] = -4.0 * kt * exi * big_g * S
+        phi[..., 5, 3] = -4.0 * kt * eyi * big_g * S
+        phi[..., 5, 4] = 2.0 * kt * T
+        return phi
+
+    def drag_response(self, dt_s: np.ndarray | float) -> np.ndarray:
+        """ROE change [K, 6] per unit constant d(da)/dt after dt_s (column of the augmented STM).
+
+        It is the time integral of the da column of the STM with da(t) = t: tau in da and
+        tau^2 / 2 times the da couplings elsewhere (Koenig et al. 2017, drag-augmented STM).
+        """
+        tau = np.atleast_1d(np.asarray(dt_s, dtype=float))
+        f = self.factors
+        out = np.zeros(tau.shape + (6,))
+        out[..., 0] = tau
+        half_t2 = 0.5 * tau * tau
+        if not self.j2:
+            out[..., 1] = -1.5 * f.n * half_t2
+            return out
+        c = self.chief
+        rot = f.argp_rate * tau
+        exf = c.e_x * np.cos(rot) - c.e_y * np.sin(rot)
+        eyf = c.e_x * np.sin(rot) + c.e_y * np.cos(rot)
+        out[..., 1] = -(1.5 * f.n + 3.5 * f.kappa * (1.0 + f.eta) * f.P) * half_t2
+        out[..., 2] = 3.5 * f.kappa * eyf * f.Q * half_t2
+        out[..., 3] = -3.5 * f.kappa * exf * f.Q * half_t2
+        out[..., 5] = 3.5 * f.kappa * f.S * half_t2
+        return out
+
+    def propagate(self, roe0: np.ndarray, dt_s: np.ndarray | float) -> np.ndarray:
+        """ROE [K, 6] at epoch + dt_s from ROE roe0 (6,) at epoch."""
+        x0 = np.asarray(roe0, dtype=float).reshape(6)
+        roe = np.einsum("...ij,j->...i", self.stm(dt_s), x0)
+        if self.da_rate_per_s != 0.0:
+            roe = roe + self.da_rate_per_s * self.drag_response(dt_s)
+        return roe
+
+    def relative_rtn(self, roe0: np.ndarray, dt_s: np.ndarray | float) -> np.ndarray:
+        """Deputy RTN position/velocity [K, 6] relative to the chief at epoch + dt_s."""
+        chief = self.chief_at(dt_s)
+        return roe_to_rtn(self.propagate(roe0, dt_s), chief[..., A], chief[..., U])
+
+
+def roe_to_rtn_matrix(a_m: np.ndarray | float, u_rad: np.ndarray | float,
+                      mu: float = MU_EARTH_M3_S2) -> np.ndarray:
+    """Linear map [..., 6, 6] from ROE to RTN position/velocity (module docstring)."""
+    a = np.asarray(a_m, dtype=float)
+    u = np.asarray(u_rad, dtype=float)
+    a, u = np.broadcast_arrays(a, u)
+    an = a * np.sqrt(mu / a ** 3)
+    cu, su = np.cos(u), np.sin(u)
+    m = np.zeros(u.shape + (6, 6))
+    m[..., 0, 0] = a
+    m[..., 0, 2] = -a * cu
+    m[..., 0, 3] = -a * su
+    m[..., 1, 1] = a
+    m[..., 1, 2] = 2.0 * a * su
+    m[..., 1, 3] = -2.0 * a * cu
+    m[..., 2, 4] = a * su
+    m[..., 2, 5] = -a * cu
+    m[..., 3, 2] = an * su
+    m[..., 3, 3] = -an * cu
+    m[..., 4, 0] = -1.5 * an
+    m[..., 4, 2] = 2.0 * an * cu
+    m[..., 4, 3] = 2.0 * an * su
+    m[..., 5, 4] = an * cu
+    m[..., 5, 5] = an * su
+    return m
+
+
+def roe_to_rtn(roe: np.ndarray, a_m: np.ndarray | float, u_rad: np.ndarray | float) -> np.ndarray:
+    """RTN relative position/velocity [..., 6] of ROE [..., 6] at chief (a, mean u)."""
+    return np.einsum("...ij,...j->...i", roe_to_rtn_matrix(a_m, u_rad), np.asarray(roe, dtype=float))
+
+
+def rtn_to_roe(rtn: np.ndarray, a_m: np.ndarray | float, u_rad: np.ndarray | float) -> np.ndarray:
+    """Inverse of roe_to_rtn (the 6x6 map is invertible for a > 0)."""
+    m = roe_to_rtn_matrix(a_m, u_rad)
+    rel = np.asarray(rtn, dtype=float)
+    m, rel = np.broadcast_arrays(m, rel[..., None])
+    return np.linalg.solve(m, rel)[..., 0]
+
+
+def gve_matrix(a_m: np.ndarray | float, u_rad: np.ndarray | float,
+               mu: float = MU_EARTH_M3_S2) -> np.ndarray:
+    """Near-circular Gauss variational equations [..., 6, 3]: ROE change per RTN delta-v [m/s].
+
+    For a deputy manoeuvre; a chief manoeuvre changes the ROE by minus this (to first order).
+    """
+    a = np.asarray(a_m, dtype=float)
+    u = np.asarray(u_rad, dtype=float)
+    a, u = np.broadcast_arrays(a, u)
+    inv_v = 1.0 / np.sqrt(mu / a)
+    cu, su = np.cos(u), np.sin(u)
+    g = np.zeros(u.shape + (6, 3))
+    g[..., 0, 1] = 2.0 * inv_v
+    g[..., 1, 0] = -2.0 * inv_v
+    g[..., 2, 0] = su * inv_v
+    g[..., 2, 1] = 2.0 * cu * inv_v
+    g[..., 3, 0] = -cu * inv_v
+    g[..., 3, 1] = 2.0 * su * inv_v
+    g[..., 4, 2] = cu * inv_v
+    g[..., 5, 2] = su * inv_v
+    return g
+
+
+def apply_impulse(roe: np.ndarray, a_m: float, u_rad: float, dv_rtn_m_s: np.ndarray) -> np.ndarray:
+    """ROE after a deputy impulse dv (RTN, m/s) at chief argument of latitude u (first order)."""
+    return np.asarray(roe, dtype=float) + gve_matrix(a_m, u_rad) @ np.asarray(dv_rtn_m_s, dtype=float)
+
+
+def mean_state_by_averaging(times_s: np.ndarray, chief_states: np.ndarray,
+                            deputy_states: np.ndarray,
+                            mu: float = MU_EARTH_M3_S2) -> tuple[float, ChiefOrbit, np.ndarray]:
+    """Mean chief elements and mean ROE from truth samples covering one nodal period.
+
+    times_s (K,) must be uniformly spaced over one nodal period with the end point excluded
+    (t_k = t0 + k T / K), chief_states / deputy_states (K, 6) ECI. Returns (t_mid, chief, roe)
+    at t_mid = the average sample time. First-order J2 short-period terms are harmonics of u and
+    average out; secular drifts are linear over the window so their average is the midpoint
+    value. Residual: O(J2^2) and the ~1e-4 relative rotation of the e-vector in the window.
+    """
+    t = np.asarray(times_s, dtype=float)
+    chief = state_to_nonsingular(chief_states, mu)
+    deputy = state_to_nonsingular(deputy_states, mu)
+    roe = roe_from_nonsingular(chief, deputy)
+    mean = chief.mean(axis=0)
+    mean[RAAN] = np.unwrap(chief[:, RAAN]).mean() % TWO_PI
+    mean[U] = np.unwrap(chief[:, U]).mean() % TWO_PI
+    return float(t.mean()), ChiefOrbit.from_array(mean), roe.mean(axis=0)

@@ -1,0 +1,197 @@
+"""Passive safety of e/i-vector separated formations in the radial/normal (RN) plane.
+
+With the linear ROE map (roe.py) the RN-plane position of the deputy over one orbit is
+
+    r_R / a = da - dex cos u - dey sin u,        r_N / a = dix sin u - diy cos u,
+
+an ellipse (centred at (a da, 0)). Along-track position does not enter: an along-track
+uncertainty cannot make the spacecraft collide as long as they stay apart in R and N, which is
+why e/i-vector separation gives passive safety (D'Amico & Montenbruck, "Proximity Operations of
+Formation-Flying Spacecraft Using an Eccentricity/Inclination Vector Separation", JGCD 29(3),
+2006).
+
+For da = 0 the minimum RN distance over an orbit is the ellipse's semi-minor axis, i.e. the
+smallest singular value of the 2x2 matrix [[-dex, -dey], [-diy, dix]], whose determinant is
+-de.di and Frobenius norm^2 |de|^2 + |di|^2. Written in the cancellation-free form of D'Amico &
+Montenbruck (2006, eq. 16):
+
+    d_min = sqrt(2) a |de . di| / sqrt(|de|^2 + |di|^2 + |de + di| |de - di|).
+
+(|de + di| |de - di| = sqrt((|de|^2 + |di|^2)^2 - 4 (de.di)^2), so this equals
+sqrt((S - sqrt(S^2 - 4 D^2)) / 2) with S = |de|^2 + |di|^2, D = de.di.) It is largest for
+parallel or anti-parallel vectors and zero for perpendicular ones.
+
+next_time_below implements the collision-risk detection service of VISORS requirement GNC-046
+(Lightsey et al., VISORS ConOps, AAS 2022, Table 1): the next time, if any within the next 24 h,
+at which the RN-plane separation including 3-sigma errors is below the 5 m minimum allowable
+separation.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .elements import DA, DEX, DEY, DIX, DIY, TWO_PI
+from .roe import RelativeOrbitModel, roe_to_rtn_matrix
+
+#: Minimum allowable RN-plane separation of GNC-046 [m].
+GNC046_THRESHOLD_M = 5.0
+#: Look-ahead horizon of GNC-046 [s].
+GNC046_HORIZON_S = 86400.0
+
+
+def min_rn_separation(delta_e: np.ndarray, delta_i: np.ndarray, a_m: float | np.ndarray = 1.0
+                      ) -> np.ndarray:
+    """Closed-form minimum RN-plane separation [m] of relative e/i vectors [..., 2] (da = 0).
+
+    D'Amico & Montenbruck (2006) eq. 16; with a_m = 1 the result is dimensionless.
+    """
+    de = np.asarray(delta_e, dtype=float)
+    di = np.asarray(delta_i, dtype=float)
+    dot = np.einsum("...i,...i->...", de, di)
+    norm_sum = np.linalg.norm(de + di, axis=-1) * np.linalg.norm(de - di, axis=-1)
+    denom = np.einsum("...i,...i->...", de, de) + np.einsum("...i,...i->...", di, di) + norm_sum
+    with np.errstate(invalid="ignore", divide="ignore"):
+        d = np.where(denom > 0.0, math.sqrt(2.0) * np.abs(dot) / np.sqrt(denom), 0.0)
+    return np.asarray(a_m) * d
+
+
+def min_rn_separation_roe(roe: np.ndarray, a_m: float | np.ndarray) -> np.ndarray:
+    """Closed-form minimum RN separation [m] of ROE [..., 6] (ignores da; see module doc)."""
+    x = np.asarray(roe, dtype=float)
+    return min_rn_separation(x[..., [DEX, DEY]], x[..., [DIX, DIY]], a_m)
+
+
+def rn_position(roe: np.ndarray, a_m: float | np.ndarray, u_rad: np.ndarray | float) -> np.ndarray:
+    """RN-plane position [..., 2] = (r_R, r_N) [m] of ROE at chief mean argument of latitude u."""
+    x = np.asarray(roe, dtype=float)
+    cu, su = np.cos(u_rad), np.sin(u_rad)
+    r_r = x[..., DA] - x[..., DEX] * cu - x[..., DEY] * su
+    r_n = x[..., DIX] * su - x[..., DIY] * cu
+    return np.asarray(a_m)[..., None] * np.stack([r_r, r_n], axis=-1)
+
+
+def min_rn_separation_sampled(roe: np.ndarray, a_m: float | np.ndarray, n_samples: int = 720,
+                              zoom_levels: int = 12) -> np.ndarray:
+    """Brute-force minimum over one orbit of the RN separation [m] of ROE [..., 6].
+
+    Samples u on a uniform grid, then repeatedly resamples around the best sample with a
+    10x finer grid (zoom_levels times), so the result is accurate to ~1e-12 rad in u. Includes
+    da (unlike the closed form). Vectorised over the leading dimensions of roe.
+    """
+    x = np.asarray(roe, dtype=float)[..., None, :]
+    a = np.asarray(a_m, dtype=float)[..., None]
+    u = np.linspace(0.0, TWO_PI, n_samples, endpoint=False)
+    du = TWO_PI / n_samples
+    sep = np.linalg.norm(rn_position(x, a, u), axis=-1)
+    best = u[np.argmin(sep, axis=-1)][..., None]
+    offsets = np.linspace(-1.0, 1.0, 21)
+    for _ in range(zoom_levels):
+        cand = best + du * offsets
+        sep = np.linalg.norm(rn_position(x, a, cand), axis=-1)
+        best = np.take_along_axis(cand, np.argmin(sep, axis=-1)[..., None], axis=-1)
+        du /= 10.0
+    return np.linalg.norm(rn_position(x, a, best), axis=-1)[..., 0]
+
+
+def _lambda_max_2x2(c: np.ndarray) -> np.ndarray:
+    """Largest eigenvalue of symmetric 2x2 matrices [..., 2, 2]."""
+    half_tr = 0.5 * (c[..., 0, 0] + c[..., 1, 1])
+    half_diff = 0.5 * (c[..., 0, 0] - c[..., 1, 1])
+    return half_tr + np.sqrt(half_diff ** 2 + c[..., 0, 1] ** 2)
+
+
+def rn_margin(model: RelativeOrbitModel, roe0: np.ndarray, covariance0: np.ndarray,
+              dt_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """RN separation and its 1-sigma uncertainty [m] at epoch + dt_s (arrays (K,)).
+
+    The ROE and their covariance (6x6, dimensionless ROE) are propagated with the fast model
+    (P(t) = Phi P0 Phi^T; the drag rate is treated as known). The uncertainty is the square root
+    of the largest eigenvalue of the 2x2 RN position covariance J P J^T: the worst-direction
+    sigma, conservative whatever the direction of the separation, and well defined at zero
+    separation. The "separation including n-sigma errors" is sep - n_sigma * sigma.
+    """
+    tau = np.atleast_1d(np.asarray(dt_s, dtype=float))
+    chief = model.chief_at(tau)
+    phi = model.stm(tau)
+    x = model.propagate(roe0, tau)
+    p = phi @ np.asarray(covariance0, dtype=float) @ np.swapaxes(phi, -1, -2)
+    j = roe_to_rtn_matrix(chief[..., 0], chief[..., 5])[..., [0, 2], :]
+    sep = np.linalg.norm(np.einsum("...ij,...j->...i", j, x), axis=-1)
+    sigma = np.sqrt(np.maximum(_lambda_max_2x2(j @ p @ np.swapaxes(j, -1, -2)), 0.0))
+    return sep, sigma
+
+
+def _margin(model, roe0, cov0, t, n_sigma):
+    sep, sigma = rn_margin(model, roe0, cov0, t)
+    return sep - n_sigma * sigma
+
+
+def _lipschitz_bound(model: RelativeOrbitModel, roe0: np.ndarray, cov0: np.ndarray,
+                     t: np.ndarray, n_sigma: float) -> np.ndarray:
+    """Upper bound [m/s] of |d margin / dt| on each interval [t_k, t_k+1] (K - 1,).
+
+    margin = |J(u) x| - n sigma(u, P). d/du of J's RN rows acts only on (dex, dey) and (dix, diy)
+    with unit-norm rows, so |d|J x|/du| <= a sqrt(|de|^2 + |di|^2) and, since sigma is the
+    maximum over unit w of |L^T J^T w| (P = L L^T), |d sigma/du| <= a sqrt(lambda_max(P_4x4))
+    with P_4x4 the (dex, dey, dix, diy) block. The slow secular change of x and P at fixed u
+    (O(J2) rates) is bounded by ||J|| <= sqrt(2) a times finite differences on the grid. The
+    slowly varying factors are taken as the larger of both interval ends plus 5 %.
+    """
+    chief = model.chief_at(t)
+    a = chief[:, 0]
+    u_rate = model.factors.arg_latitude_rate if model.j2 else model.factors.n
+    x = model.propagate(roe0, t)
+    phi = model.stm(t)
+    p = phi @ cov0 @ np.swapaxes(phi, -1, -2)
+    ei = x[:, [DEX, DEY, DIX, DIY]]
+    p4 = p[:, 2:, 2:]
+    per_node = a * u_rate * (np.linalg.norm(ei, axis=-1)
+                             + n_sigma * np.sqrt(np.max(np.linalg.eigvalsh(p4), axis=-1)))
+    dt = np.diff(t)
+    drift = np.linalg.norm(np.diff(x, axis=0), axis=-1) / dt
+    w, v = np.linalg.eigh(cov0)
+    sqrt_cov = v * np.sqrt(np.maximum(w, 0.0))  # P0 = sqrt_cov sqrt_cov^T, fine if singular
+    drift_sigma = np.linalg.norm(np.diff(phi @ sqrt_cov, axis=0), ord=2, axis=(-2, -1)) / dt
+    slow = math.sqrt(2.0) * np.maximum(a[:-1], a[1:]) * (drift + n_sigma * drift_sigma)
+    return 1.05 * (np.maximum(per_node[:-1], per_node[1:]) + slow)
+
+
+def next_time_below(model: RelativeOrbitModel, roe0: np.ndarray, covariance0: np.ndarray,
+                    threshold_m: float = GNC046_THRESHOLD_M, horizon_s: float = GNC046_HORIZON_S,
+                    n_sigma: float = 3.0, grid_step_s: float = 10.0, tol_s: float = 1e-3
+                    ) -> float | None:
+    """First time [s after the model epoch] within horizon_s at which the RN-plane separation
+    minus n_sigma sigma drops below threshold_m, or None (GNC-046).
+
+    The margin is evaluated on a grid (vectorised); an interval is inspected further only if a
+    Lipschitz lower bound of the margin on it falls below the threshold, so short dips between
+    grid points are not missed. Inspected intervals are subdivided 16-fold (in time order) until
+    tol_s; the returned time is within tol_s after the first crossing.
+    """
+    x0 = np.asarray(roe0, dtype=float).reshape(6)
+    cov0 = np.asarray(covariance0, dtype=float).reshape(6, 6)
+    n_grid = max(1, math.ceil(horizon_s / grid_step_s))
+    t = np.linspace(0.0, horizon_s, n_grid + 1)
+    m = _margin(model, x0, cov0, t, n_sigma)
+    if m[0] < threshold_m:
+        return 0.0
+
+    def earliest(t_nodes: np.ndarray, m_nodes: np.ndarray) -> float | None:
+        dt = t_nodes[1] - t_nodes[0]
+        lip = _lipschitz_bound(model, x0, cov0, t_nodes, n_sigma)
+        lower = 0.5 * (m_nodes[:-1] + m_nodes[1:] - lip * dt)
+        for k in np.flatnonzero(lower < threshold_m):
+            if dt <= tol_s:
+                if m_nodes[k + 1] < threshold_m:
+                    return float(t_nodes[k + 1])
+                continue
+            sub_t = np.linspace(t_nodes[k], t_nodes[k + 1], 17)
+            found = earliest(sub_t, _margin(model, x0, cov0, sub_t, n_sigma))
+            if found is not None:
+                return found
+        return None
+
+    return earliest(t, m)
