@@ -10,8 +10,9 @@ assumptions:
     cite: "DECISION for open question 7 (roles.yaml)"
   - id: ground.autonomy_needs_one_active
     text: >
-      The ground starts the autonomous nominal regime only with one member active and the other
-      passive, on both members with the same epoch.
+      The ground starts the autonomous nominal regime on a member only when one member is active
+      and the other passive and no role message is in flight that either member would still
+      accept (operators assign both roles with a fresh epoch first, in an earlier command).
     cite: "[FM] Operating Regimes: the autonomous nominal regime keeps 'its current roles'"
   - id: ground.both_active_far
     text: >
@@ -20,7 +21,7 @@ assumptions:
     cite: "[FM] Operating Regimes: 'it would be perfectly safe to set both roles to active'"
   - id: ground.no_roles_in_autonomy
     text: >
-      The ground sets roles only in the ground-controlled regime.
+      The ground sets roles only while both members are in the ground-controlled regime.
     cite: "[FM] Operating Regimes: roles 'can only be set by the ground' there; fixed in autonomy"
   - id: link.bounded
     text: >

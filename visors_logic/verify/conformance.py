@@ -1,0 +1,153 @@
+"""Model = code: the encoded step, executed concretely, must equal ``Runtime.step``.
+
+:func:`check_conformance` enumerates the finite control state of one member (bus, app, mode,
+role, regime, mode variables, and representative epoch/priority/counter values) and for every
+state every single input (each ground command, GNC event, bus event and warning, fresh and stale
+role messages, and fault responses for every L2 input combination and every L1/L3 status),
+runs both the runtime and :class:`~.encode.MemberEncoding` over :class:`~.ops.PyOps`, and reports
+every difference. Since the Z3 model is the same encoding over :class:`~.ops.Z3Ops`, this is the
+check that the proofs are about the code that runs.
+"""
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+from typing import Iterator
+
+from ..runtime.messages import RoleSwitchCommand
+from ..runtime.state import AgentState, GroundCommand, StepInputs
+from ..runtime.step import APP_STATUS, Runtime
+from ..spec import ir
+from .encode import NONE, MemberEncoding
+from .ops import PyOps
+
+
+@dataclass(frozen=True)
+class Mismatch:
+    state: AgentState
+    inputs: str
+    field: str
+    runtime: object
+    model: object
+
+    def __str__(self) -> str:
+        return (f"{self.field}: runtime {self.runtime!r} != model {self.model!r}\n"
+                f"  state {self.state}\n  inputs {self.inputs}")
+
+
+def _healthy(spec: ir.Spec) -> dict[str, bool]:
+    return {s.id: s.polarity == "working" for s in spec.statuses}
+
+
+def _diagnoses(spec: ir.Spec) -> Iterator[dict[str, bool]]:
+    """Every L2 input combination, plus each fault status alone and with an L2 fault."""
+    healthy = _healthy(spec)
+    inputs = spec.fault_response.l2.inputs
+    for bits in itertools.product((True, False), repeat=len(inputs)):
+        d = dict(healthy)
+        d.update(zip(inputs, bits))
+        yield d
+    for s in spec.statuses:
+        if s.polarity == "fault":
+            d = dict(healthy)
+            d[s.id] = True
+            yield d
+            d2 = dict(d)
+            d2[inputs[-1]] = False
+            yield d2
+
+
+def _inputs(spec: ir.Spec, enc: MemberEncoding) -> Iterator[tuple[StepInputs, dict]]:
+    healthy = _healthy(spec)
+    base = {"statuses": healthy, "changed": False, "event": NONE, "ground": NONE, "ground_epoch": 0,
+            "bus_event": NONE, "warning": False, "inbox": []}
+
+    def both(step_inputs: StepInputs, **model):
+        m = dict(base)
+        m.update(model)
+        return step_inputs, m
+
+    yield both(StepInputs(healthy))
+    for name in enc.d.ground[1:]:
+        kind, _, arg = name.partition("__")
+        for epoch in ((0, 1, 5) if kind == "role" else (0,)):
+            cmd = GroundCommand(kind, arg, epoch)
+            yield both(StepInputs(healthy, ground=(cmd,)), ground=name, ground_epoch=epoch)
+    for ev in enc.d.events[1:]:
+        yield both(StepInputs(healthy, events=(ev,)), event=ev)
+    for bev in enc.d.bus_events[1:]:
+        yield both(StepInputs(healthy, bus_event=bev), bus_event=bev)
+    yield both(StepInputs(healthy, bus_warning=True), warning=True)
+    for epoch in (0, 1, 2, 6):
+        msg = RoleSwitchCommand("remote", epoch)
+        yield both(StepInputs(healthy, inbox=(msg,)), inbox=[(True, epoch)])
+        yield both(StepInputs(healthy, inbox=(msg, msg)), inbox=[(True, epoch), (True, epoch)])
+    for diag in _diagnoses(spec):
+        yield both(StepInputs(diag, diagnosis_changed=True), statuses=diag, changed=True)
+        if not diag[APP_STATUS]:
+            # FR does not run on an unchanged diagnosis, but the assert handler still does.
+            yield both(StepInputs(diag), statuses=diag)
+
+
+def _states(spec: ir.Spec, runtime: Runtime) -> Iterator[AgentState]:
+    fr = spec.fault_response
+    subs = fr.l1.subsystems
+    limit = fr.l1.power_cycle_limit
+    prios = sorted({-1, fr.l1.priority, fr.l3.priority, *(r.priority for r in fr.l2.rows)})
+    var_domains = [v.type.values if v.type.kind == "enum" else (False, True) for v in spec.variables]
+    base = runtime.initial_state()
+    for bus, mode, role, regime, values in itertools.product(
+            spec.bus.state_ids, spec.mode_ids, spec.role_ids, spec.regime_ids,
+            itertools.product(*var_domains)):
+        apps = (True, False) if bus == spec.bus.hosts_software else (False,)
+        for app in apps:
+            for k, prio in enumerate(prios[::2] if app else prios[:1]):
+                cycles = tuple((limit if (i + k) % 2 else 0) for i in range(len(subs)))
+                on = tuple(((i + k) % 3 != 0) for i in range(len(subs)))
+                yield base.evolve(bus=bus, app_running=app, mode=mode, role=role, regime=regime,
+                                  variables=tuple(values), epoch=1, episode_priority=prio,
+                                  power_cycles=cycles, subsystem_on=on, commissioned=bool(k % 2))
+
+
+def check_conformance(spec: ir.Spec, limit: int | None = None) -> tuple[int, list[Mismatch]]:
+    """Compare runtime and encoding; returns (cases checked, mismatches)."""
+    runtime = Runtime(spec)
+    enc = MemberEncoding(spec, PyOps())
+    inputs = list(_inputs(spec, enc))
+    # A member whose software is not running reacts only to the bus; one diagnosis and the
+    # non-bus inputs are kept to show that everything else is ignored.
+    down_inputs = [(si, mi) for si, mi in inputs if not mi["changed"] or mi is inputs[-1][1]]
+    mismatches: list[Mismatch] = []
+    count = 0
+    for state in _states(spec, runtime):
+        s0 = enc.concrete_initial(state)
+        for step_inputs, model_inputs in (inputs if state.app_running else down_inputs):
+            count += 1
+            after, out = runtime.step(state, step_inputs, "self")
+            m_after, m_out = enc.step(s0, model_inputs)
+            for field, got, want in _compare(enc, after, out, m_after, m_out):
+                mismatches.append(Mismatch(state, repr(step_inputs), field, got, want))
+            if limit and len(mismatches) >= limit:
+                return count, mismatches
+    return count, mismatches
+
+
+def _compare(enc, after: AgentState, out, m: dict, m_out: dict):
+    pairs = [("bus", after.bus, m["bus"]), ("app_running", after.app_running, m["app"]),
+             ("mode", after.mode, m["mode"]), ("role", after.role, m["role"]),
+             ("regime", after.regime, m["regime"]), ("epoch", after.epoch, m["epoch"]),
+             ("episode_priority", after.episode_priority, m["prio"]),
+             ("power_cycles", after.power_cycles, tuple(m["cycles"])),
+             ("subsystem_on", after.subsystem_on, tuple(m["on"])),
+             ("commissioned", after.commissioned, m["commissioned"]),
+             ("variables", after.variables, tuple(m["vars"][v] for v in enc.var_ids))]
+    sent = [msg.epoch for msg in out.messages if getattr(msg, "delegate", True)
+            and hasattr(msg, "epoch")]
+    valid, epoch = m_out["send"]
+    pairs.append(("role message sent", sent, [epoch] if valid else []))
+    level = out.decision.level if out.decision is not None else None
+    m_level = m_out["decision"]["level"] if m_out["fr_ran"] else "none"
+    pairs.append(("decision level", level or "none", m_level))
+    for field, got, want in pairs:
+        if got != want:
+            yield field, got, want

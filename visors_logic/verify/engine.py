@@ -1,0 +1,198 @@
+"""Model-checking engines over :class:`~.formation.FormationModel`.
+
+* :func:`bmc` — bounded model checking from the initial state, depth by depth, for a concrete
+  counterexample;
+* :func:`houdini` — invariant strengthening: from a set of candidate lemmas keep the largest
+  subset that holds initially and is inductive (each lemma is preserved by every transition
+  from a state satisfying all kept lemmas, under the environment assumptions). Whatever
+  survives is proved for ALL depths (1-induction of the conjunction);
+* :func:`k_induction` — plain k-induction strengthened with proved lemmas, for properties the
+  lemmas alone do not make 1-inductive.
+
+All queries go to Z3's SMT solver (no CHC engine is needed: the strengthening lemmas are
+generated from the spec, see :mod:`.lemmas`).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable, Optional
+
+import z3
+
+from .formation import Frame, FormationModel
+
+StatePred = Callable[[FormationModel, Frame], Any]
+TransPred = Callable[[FormationModel, Frame, Frame, list], Any]
+
+
+class Unrolling:
+    """Frames 0..n with inputs, and the transition constraints between them (built lazily)."""
+
+    def __init__(self, model: FormationModel):
+        self.model = model
+        self.frames: list[Frame] = []
+        self.trans: list[Any] = []
+        self.outs: list[list] = []
+
+    def frame(self, i: int) -> Frame:
+        while len(self.frames) <= i:
+            j = len(self.frames)
+            f = self.model.frame(j)
+            self.model.add_inputs(f, j)
+            self.frames.append(f)
+        return self.frames[i]
+
+    def step(self, i: int):
+        """T(frame i, frame i+1) and the outputs of step i."""
+        while len(self.trans) <= i:
+            j = len(self.trans)
+            t, outs = self.model.trans(self.frame(j), self.frame(j + 1))
+            self.trans.append(t)
+            self.outs.append(outs)
+        return self.trans[i], self.outs[i]
+
+
+@dataclass
+class Trace:
+    """A counterexample: the model's values at each step (decoded by :mod:`.trace`)."""
+
+    model: Any
+    frames: list[Frame]
+    length: int
+    failing_step: int
+
+
+@dataclass
+class HoudiniResult:
+    kept: list[str]
+    dropped: dict[str, str]
+    seconds: float
+    queries: int = 0
+
+
+def _solver(timeout_ms: int | None) -> z3.Solver:
+    s = z3.Solver()
+    if timeout_ms:
+        s.set("timeout", timeout_ms)
+    return s
+
+
+def bmc(model: FormationModel, bad: Callable[[Unrolling, int], Any], depth: int,
+        assumptions: tuple[str, ...] | None = None, timeout_ms: int | None = None,
+        start: int = 0, progress: Callable[[int], None] | None = None) -> Optional[Trace]:
+    """Look for a path from the initial state with ``bad(u, i)`` at some step i <= depth."""
+    u = Unrolling(model)
+    s = _solver(timeout_ms)
+    s.add(model.init(u.frame(0)))
+    for i in range(depth + 1):
+        if i > 0:
+            t, _ = u.step(i - 1)
+            s.add(t)
+            s.add(*model.assumptions(u.frame(i - 1), assumptions).values())
+        if i >= start:
+            if progress:
+                progress(i)
+            s.push()
+            s.add(bad(u, i))
+            # ``bad`` may read frame i's inputs and outputs (transition properties); constrain them.
+            if len(u.trans) > i:
+                s.add(u.trans[i])
+                s.add(*model.assumptions(u.frame(i), assumptions).values())
+            r = s.check()
+            if r == z3.sat:
+                return Trace(s.model(), u.frames, len(u.frames), i)
+            s.pop()
+    return None
+
+
+def houdini(model: FormationModel, candidates: dict[str, StatePred],
+            assumptions: tuple[str, ...] | None = None, timeout_ms: int | None = 60000) -> HoudiniResult:
+    """The largest inductive subset of ``candidates`` (names kept, and why the others fell)."""
+    t0 = time.perf_counter()
+    u = Unrolling(model)
+    f, g = u.frame(0), u.frame(1)
+    trans, _ = u.step(0)
+    preds_f = {n: p(model, f) for n, p in candidates.items()}
+    preds_g = {n: p(model, g) for n, p in candidates.items()}
+    kept = dict(preds_f)
+    dropped: dict[str, str] = {}
+    queries = 0
+    init = _solver(timeout_ms)
+    init.add(model.init(f))
+    for name in list(kept):
+        queries += 1
+        init.push()
+        init.add(z3.Not(preds_f[name]))
+        if init.check() != z3.unsat:
+            dropped[name] = "does not hold initially"
+            del kept[name]
+        init.pop()
+    step = _solver(timeout_ms)
+    step.add(trans)
+    step.add(*model.assumptions(f, assumptions).values())
+    changed = True
+    while changed:
+        changed = False
+        step.push()
+        step.add(*kept.values())
+        for name in list(kept):
+            queries += 1
+            step.push()
+            step.add(z3.Not(preds_g[name]))
+            r = step.check()
+            step.pop()
+            if r != z3.unsat:
+                dropped[name] = "not inductive" if r == z3.sat else f"solver: {r}"
+                del kept[name]
+                changed = True
+                break
+        step.pop()
+    return HoudiniResult(list(kept), dropped, time.perf_counter() - t0, queries)
+
+
+def check_step(model: FormationModel, invariants: dict[str, StatePred], prop: TransPred,
+               assumptions: tuple[str, ...] | None = None, timeout_ms: int | None = 60000,
+               track: bool = False):
+    """Is ``prop(f, g, outs)`` true on every transition from a state satisfying ``invariants``?
+
+    Returns (z3 result, model or unsat core of tracked assumption names).
+    """
+    u = Unrolling(model)
+    f, g = u.frame(0), u.frame(1)
+    trans, outs = u.step(0)
+    s = _solver(timeout_ms)
+    s.add(trans)
+    s.add(*[p(model, f) for p in invariants.values()])
+    named = model.assumptions(f, assumptions)
+    if track:
+        for name, a in named.items():
+            s.assert_and_track(a, name)
+    else:
+        s.add(*named.values())
+    s.add(z3.Not(prop(model, f, g, outs)))
+    r = s.check()
+    if r == z3.sat:
+        return r, Trace(s.model(), u.frames, 2, 0)
+    if r == z3.unsat and track:
+        return r, sorted(str(c) for c in s.unsat_core())
+    return r, None
+
+
+def k_induction(model: FormationModel, invariants: dict[str, StatePred], prop: StatePred,
+                k_max: int, assumptions: tuple[str, ...] | None = None,
+                timeout_ms: int | None = 60000) -> Optional[int]:
+    """Smallest k <= k_max for which ``prop`` is k-inductive relative to ``invariants``."""
+    for k in range(1, k_max + 1):
+        u = Unrolling(model)
+        s = _solver(timeout_ms)
+        for i in range(k):
+            t, _ = u.step(i)
+            s.add(t)
+            s.add(*model.assumptions(u.frame(i), assumptions).values())
+            s.add(*[p(model, u.frame(i)) for p in invariants.values()])
+            s.add(prop(model, u.frame(i)))
+        s.add(z3.Not(prop(model, u.frame(k))))
+        if s.check() == z3.unsat:
+            return k
+    return None

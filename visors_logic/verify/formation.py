@@ -1,0 +1,215 @@
+"""The two-member formation as a symbolic transition system, generated from the IR.
+
+Two copies of :class:`~.encode.MemberEncoding` (identical code, as on orbit) step in lock-step.
+Each direction of the inter-satellite link is a channel of ``bound`` slots holding role
+messages (valid, epoch). Every step, per slot, the environment chooses whether the message is
+delivered and whether it stays; so messages can be dropped (not delivered, not kept), delayed
+(kept), duplicated (delivered and kept) and reordered (a new message goes into a slot the
+environment picks; delivery is in slot order). A message sent into a full slot is lost.
+
+Faults are arbitrary: each step each member gets an arbitrary diagnosis (any status values,
+changed or not), any GNC event, any autonomous bus event, a bus warning, and any ground command
+(or none). The environment assumptions of the spec (``assumptions.yaml``) restrict only the
+ground commands; each is a named predicate so proofs can report which ones they needed.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import z3
+
+from ..runtime.step import Runtime
+from ..spec import ir
+from .encode import NONE, MemberEncoding
+from .ops import Z3Ops
+
+MEMBERS = (0, 1)
+
+
+@dataclass
+class Frame:
+    """The symbolic state (and, for transitions, inputs) at one time step."""
+
+    members: list[dict]
+    channels: list[list[tuple[Any, Any]]]  # channels[x] = slots of messages from x to 1-x
+    inputs: list[dict] = field(default_factory=list)
+    link: list[dict] = field(default_factory=list)
+
+
+class FormationModel:
+    """Symbolic formation of two members of ``spec`` with channels of ``bound`` slots."""
+
+    def __init__(self, spec: ir.Spec, bound: int = 2, assumptions: tuple[str, ...] | None = None):
+        self.spec = spec
+        self.bound = bound
+        self.ops = Z3Ops()
+        self.enc = MemberEncoding(spec, self.ops)
+        self.d = self.enc.d
+        self.runtime = Runtime(spec)
+        declared = [a.id for a in spec.assumptions]
+        self.assumption_ids = tuple(a for a in ENV_ASSUMPTIONS if a in declared) \
+            if assumptions is None else tuple(assumptions)
+
+    # ---------------------------------------------------------------- variables
+    def frame(self, i: int) -> Frame:
+        ops, enc, d = self.ops, self.enc, self.d
+        members = []
+        for x in MEMBERS:
+            p = f"m{x}_"
+            members.append({
+                "bus": ops.enum_var(f"{p}bus@{i}", d.bus), "app": z3.Bool(f"{p}app@{i}"),
+                "mode": ops.enum_var(f"{p}mode@{i}", d.modes), "role": ops.enum_var(f"{p}role@{i}", d.roles),
+                "regime": ops.enum_var(f"{p}regime@{i}", d.regimes),
+                "vars": {v.id: self._var(f"{p}{v.id}@{i}", v) for v in self.spec.variables},
+                "epoch": z3.Int(f"{p}epoch@{i}"), "prio": z3.Int(f"{p}prio@{i}"),
+                "cycles": [z3.Int(f"{p}cycles_{s}@{i}") for s in d.subsystems],
+                "on": [z3.Bool(f"{p}on_{s}@{i}") for s in d.subsystems],
+                "commissioned": z3.Bool(f"{p}commissioned@{i}"), "cams": z3.Int(f"{p}cams@{i}"),
+            })
+        channels = [[(z3.Bool(f"ch{x}_{k}_valid@{i}"), z3.Int(f"ch{x}_{k}_epoch@{i}"))
+                     for k in range(self.bound)] for x in MEMBERS]
+        return Frame(members, channels)
+
+    def _var(self, name: str, v: ir.Variable):
+        if v.type.kind == "enum":
+            return self.ops.enum_var(name, v.type.values)
+        return z3.Bool(name) if v.type.kind == "bool" else z3.Int(name)
+
+    def add_inputs(self, f: Frame, i: int) -> None:
+        ops, d = self.ops, self.d
+        f.inputs = []
+        for x in MEMBERS:
+            p = f"in{x}_"
+            f.inputs.append({
+                "statuses": {s.id: z3.Bool(f"{p}{s.id}@{i}") for s in self.spec.statuses},
+                "changed": z3.Bool(f"{p}changed@{i}"),
+                "event": ops.enum_var(f"{p}event@{i}", d.events),
+                "ground": ops.enum_var(f"{p}ground@{i}", d.ground),
+                "ground_epoch": z3.Int(f"{p}ground_epoch@{i}"),
+                "bus_event": ops.enum_var(f"{p}bus_event@{i}", d.bus_events),
+                "warning": z3.Bool(f"{p}warning@{i}"),
+            })
+        f.link = [{"deliver": [z3.Bool(f"ch{x}_{k}_deliver@{i}") for k in range(self.bound)],
+                   "stay": [z3.Bool(f"ch{x}_{k}_stay@{i}") for k in range(self.bound)],
+                   "slot": z3.Int(f"ch{x}_slot@{i}")} for x in MEMBERS]
+
+    # ---------------------------------------------------------------- system
+    def init(self, f: Frame):
+        """Both members as the runtime creates them (at launch); both channels empty."""
+        ops = self.ops
+        start = self.enc.concrete_initial(self.runtime.initial_state())
+        parts = [self.equal(m, start) for m in f.members]
+        parts += [z3.Not(valid) for ch in f.channels for valid, _ in ch]
+        parts += [epoch == 0 for ch in f.channels for _, epoch in ch]
+        return ops.and_(*parts)
+
+    def equal(self, a: dict, b: dict):
+        parts = []
+        for k in MemberEncoding.STATE_FIELDS:
+            if k == "vars":
+                parts += [a[k][v] == b[k][v] for v in self.enc.var_ids]
+            elif k in ("cycles", "on"):
+                parts += [x == y for x, y in zip(a[k], b[k])]
+            else:
+                parts.append(a[k] == b[k])
+        return z3.And(*parts)
+
+    def trans(self, f: Frame, g: Frame):
+        """T(f, g) given f's inputs; also returns the per-member step outputs."""
+        ops = self.ops
+        parts, outs = [], []
+        for x in MEMBERS:
+            y = 1 - x
+            inbox = [(ops.and_(valid, deliver), epoch)
+                     for (valid, epoch), deliver in zip(f.channels[y], f.link[y]["deliver"])]
+            inp = dict(f.inputs[x])
+            inp["inbox"] = inbox
+            nxt, out = self.enc.step(f.members[x], inp)
+            outs.append(out)
+            parts.append(self.equal(g.members[x], nxt))
+        for x in MEMBERS:
+            send_valid, send_epoch = outs[x]["send"]
+            link = f.link[x]
+            parts.append(z3.And(link["slot"] >= 0, link["slot"] < self.bound))
+            for k, ((valid, epoch), (valid2, epoch2)) in enumerate(zip(f.channels[x], g.channels[x])):
+                kept = ops.and_(valid, link["stay"][k])
+                placed = ops.and_(send_valid, link["slot"] == k, ops.not_(kept))
+                parts.append(valid2 == ops.or_(kept, placed))
+                parts.append(epoch2 == ops.ite(placed, send_epoch, epoch))
+        return ops.and_(*parts), outs
+
+    # ---------------------------------------------------------------- environment assumptions
+    def assumption(self, name: str, f: Frame):
+        return ENV_ASSUMPTIONS[name](self, f)
+
+    def assumptions(self, f: Frame, only: tuple[str, ...] | None = None) -> dict[str, Any]:
+        names = self.assumption_ids if only is None else only
+        return {n: self.assumption(n, f) for n in names}
+
+    # -- helpers for predicates
+    def ground_is(self, f: Frame, x: int, prefix: str):
+        names = [g for g in self.d.ground if g.startswith(prefix)]
+        return self.ops.or_(*[f.inputs[x]["ground"] == self.ops.enum(self.d.ground, g) for g in names]) \
+            if names else self.ops.false
+
+    def in_regimes(self, m: dict, regimes) -> Any:
+        return self.enc.is_one_of(m["regime"], list(regimes), self.enc.regime_c)
+
+    def no_fresh_in_flight(self, f: Frame):
+        """No role message in flight that its receiver would still find fresh."""
+        parts = []
+        for x in MEMBERS:
+            receiver = f.members[1 - x]
+            for valid, epoch in f.channels[x]:
+                parts.append(z3.Implies(valid, epoch <= receiver["epoch"]))
+        return z3.And(*parts)
+
+    def both_active(self, f: Frame):
+        a = self.enc.role_c(self.enc.active)
+        return z3.And(f.members[0]["role"] == a, f.members[1]["role"] == a)
+
+    def any_autonomous(self, f: Frame):
+        return z3.Or(*[self.enc.autonomous(m) for m in f.members])
+
+
+def _role_epoch_fresh(model: FormationModel, f: Frame):
+    parts = []
+    for x in MEMBERS:
+        e = f.inputs[x]["ground_epoch"]
+        fresh = [e > m["epoch"] for m in f.members]
+        fresh += [z3.Implies(valid, e > epoch) for ch in f.channels for valid, epoch in ch]
+        parts.append(z3.Implies(model.ground_is(f, x, "role__"), z3.And(*fresh)))
+    return z3.And(*parts)
+
+
+def _roles_only_on_ground(model: FormationModel, f: Frame):
+    ground = [r.id for r in model.spec.regimes if not r.autonomous_transitions]
+    both = z3.And(*[model.in_regimes(m, ground) for m in f.members])
+    return z3.And(*[z3.Implies(model.ground_is(f, x, "role__"), both) for x in MEMBERS])
+
+
+def _autonomy_needs_one_active(model: FormationModel, f: Frame):
+    enc = model.enc
+    nominal = next((t.source for t in model.spec.regime_transitions if t.trigger == "fault_response"), None)
+    starts = [t.trigger for t in model.spec.regime_transitions
+              if t.kind == "command" and t.target == nominal]
+    a, p = enc.role_c(enc.active), enc.role_c(enc.passive)
+    parts = []
+    for x in MEMBERS:
+        me, other = f.members[x], f.members[1 - x]
+        one_active = z3.Or(z3.And(me["role"] == a, other["role"] == p),
+                           z3.And(me["role"] == p, other["role"] == a))
+        cmd = model.ops.or_(*[f.inputs[x]["ground"] == model.ops.enum(model.d.ground, f"regime__{t}")
+                              for t in starts if f"regime__{t}" in model.d.ground])
+        # Roles are settled before autonomy starts: no role command in that same step.
+        no_role_cmd = z3.Not(z3.Or(*[model.ground_is(f, y, "role__") for y in MEMBERS]))
+        parts.append(z3.Implies(cmd, z3.And(one_active, model.no_fresh_in_flight(f), no_role_cmd)))
+    return z3.And(*parts)
+
+
+ENV_ASSUMPTIONS: dict[str, Callable[[FormationModel, Frame], Any]] = {
+    "ground.role_epoch_fresh": _role_epoch_fresh,
+    "ground.no_roles_in_autonomy": _roles_only_on_ground,
+    "ground.autonomy_needs_one_active": _autonomy_needs_one_active,
+}

@@ -1,0 +1,197 @@
+"""Two instantiations of the same primitive operations: concrete Python values and Z3 terms.
+
+The transition relation of a member (:mod:`.encode`) is written once against this interface.
+Instantiated with :class:`PyOps` it *executes* — which is how the test suite checks,
+exhaustively over the finite control state, that the encoding equals the runtime's
+``Runtime.step``; instantiated with :class:`Z3Ops` it builds the formulas the proofs use. The
+two instantiations differ only in these few primitives, which are checked against each other
+directly. This is how "the thing that is proved is the thing that runs" is made checkable.
+"""
+from __future__ import annotations
+
+from typing import Any, Sequence
+
+import z3
+
+
+class PyOps:
+    """Concrete semantics: booleans, ints and enum values as Python strings."""
+
+    symbolic = False
+    true, false = True, False
+
+    def bool(self, v: bool):
+        return bool(v)
+
+    def int(self, v: int):
+        return int(v)
+
+    def enum(self, domain: Sequence[str], value: str):
+        if value not in domain:
+            raise ValueError(f"{value!r} not in {tuple(domain)}")
+        return value
+
+    def ite(self, c, a, b):
+        return a if c else b
+
+    def and_(self, *xs):
+        return all(xs)
+
+    def or_(self, *xs):
+        return any(xs)
+
+    def not_(self, x):
+        return not x
+
+    def eq(self, a, b):
+        return a == b
+
+    def ne(self, a, b):
+        return a != b
+
+    def lt(self, a, b):
+        return a < b
+
+    def le(self, a, b):
+        return a <= b
+
+    def gt(self, a, b):
+        return a > b
+
+    def ge(self, a, b):
+        return a >= b
+
+    def add(self, a, b):
+        return a + b
+
+    def sub(self, a, b):
+        return a - b
+
+    def mul(self, a, b):
+        return a * b
+
+    def div(self, a, b):
+        return a / b if b != 0 else 0.0
+
+    def neg(self, a):
+        return -a
+
+    def max_(self, a, b):
+        return a if a >= b else b
+
+    def real(self, v):
+        return v
+
+
+class Z3Ops:
+    """Symbolic semantics: Z3 Bool/Int/Real terms; each enum domain is one Z3 EnumSort."""
+
+    symbolic = True
+
+    def __init__(self, ctx: z3.Context | None = None):
+        self.ctx = ctx or z3.main_ctx()
+        self.true, self.false = z3.BoolVal(True, self.ctx), z3.BoolVal(False, self.ctx)
+        self._sorts: dict[tuple[str, ...], tuple[z3.SortRef, dict[str, Any]]] = {}
+
+    # -- enum sorts
+    def sort(self, domain: Sequence[str]) -> z3.SortRef:
+        return self._enum(tuple(domain))[0]
+
+    def _enum(self, domain: tuple[str, ...]):
+        if domain not in self._sorts:
+            name = "E_" + "_".join(domain)
+            sort, consts = z3.EnumSort(name[:200] + f"_{len(self._sorts)}", [f"{v}" for v in domain],
+                                       ctx=self.ctx)
+            self._sorts[domain] = (sort, dict(zip(domain, consts)))
+        return self._sorts[domain]
+
+    def enum(self, domain: Sequence[str], value: str):
+        sort, consts = self._enum(tuple(domain))
+        if value not in consts:
+            raise ValueError(f"{value!r} not in {tuple(domain)}")
+        return consts[value]
+
+    def enum_var(self, name: str, domain: Sequence[str]):
+        return z3.Const(name, self.sort(domain))
+
+    def enum_value(self, domain: Sequence[str], term) -> str:
+        """The Python value of an evaluated enum constant."""
+        sort, consts = self._enum(tuple(domain))
+        for value, const in consts.items():
+            if z3.eq(term, const):
+                return value
+        raise ValueError(f"not a value of {tuple(domain)}: {term}")
+
+    # -- primitives
+    def bool(self, v: bool):
+        return z3.BoolVal(bool(v), self.ctx)
+
+    def int(self, v: int):
+        return z3.IntVal(int(v), self.ctx)
+
+    def real(self, v):
+        from fractions import Fraction
+        f = Fraction(v)
+        return z3.RealVal(f"{f.numerator}/{f.denominator}", self.ctx)
+
+    def ite(self, c, a, b):
+        if z3.is_true(c):
+            return a
+        if z3.is_false(c):
+            return b
+        return z3.If(c, a, b)
+
+    def and_(self, *xs):
+        xs = [x for x in xs if not z3.is_true(x)]
+        if any(z3.is_false(x) for x in xs):
+            return self.false
+        return xs[0] if len(xs) == 1 else (z3.And(*xs) if xs else self.true)
+
+    def or_(self, *xs):
+        xs = [x for x in xs if not z3.is_false(x)]
+        if any(z3.is_true(x) for x in xs):
+            return self.true
+        return xs[0] if len(xs) == 1 else (z3.Or(*xs) if xs else self.false)
+
+    def not_(self, x):
+        return z3.Not(x)
+
+    def eq(self, a, b):
+        return a == b
+
+    def ne(self, a, b):
+        return a != b
+
+    def lt(self, a, b):
+        return a < b
+
+    def le(self, a, b):
+        return a <= b
+
+    def gt(self, a, b):
+        return a > b
+
+    def ge(self, a, b):
+        return a >= b
+
+    def add(self, a, b):
+        return a + b
+
+    def sub(self, a, b):
+        return a - b
+
+    def mul(self, a, b):
+        return a * b
+
+    def div(self, a, b):
+        # Total division, as the Python interpreter of the expression language defines it.
+        zero = z3.RealVal(0, self.ctx)
+        a, b = z3.ToReal(a) if a.sort() == z3.IntSort(self.ctx) else a, \
+            z3.ToReal(b) if b.sort() == z3.IntSort(self.ctx) else b
+        return z3.If(b == zero, zero, a / b)
+
+    def neg(self, a):
+        return -a
+
+    def max_(self, a, b):
+        return z3.If(a >= b, a, b)

@@ -1,0 +1,123 @@
+"""Counterexamples: decode a Z3 model into a step-by-step table, JSON and a replayable scenario.
+
+Each row is one step of the formation: for each member its bus state, whether its software
+runs, mode, role, regime, epoch (and the ghost CAM counter), the role messages in flight on
+each link, and the inputs that drove the step (ground command, GNC event, bus event and warning,
+the statuses that were not healthy, whether FD reported a changed diagnosis, which in-flight
+messages were delivered).
+"""
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import z3
+
+from .encode import NONE
+from .formation import MEMBERS, Frame, FormationModel
+
+
+def _val(model: z3.ModelRef, term) -> Any:
+    v = model.eval(term, model_completion=True)
+    if z3.is_true(v):
+        return True
+    if z3.is_false(v):
+        return False
+    if z3.is_int_value(v):
+        return v.as_long()
+    return str(v)
+
+
+def decode(fm: FormationModel, trace, names: tuple[str, str] | None = None) -> dict:
+    """A JSON-ready counterexample: {"steps": [...], "failing_step": k, "members": [...]}."""
+    model = trace.model
+    names = names or tuple(s.id for s in fm.spec.spacecraft[:2])
+    healthy = {s.id: s.polarity == "working" for s in fm.spec.statuses}
+    steps = []
+    for i in range(trace.length):
+        f: Frame = trace.frames[i]
+        row = {"step": i, "members": [], "links": []}
+        for x in MEMBERS:
+            m = f.members[x]
+            row["members"].append({
+                "id": names[x], "bus": _val(model, m["bus"]), "app_running": _val(model, m["app"]),
+                "mode": _val(model, m["mode"]), "role": _val(model, m["role"]),
+                "regime": _val(model, m["regime"]), "epoch": _val(model, m["epoch"]),
+                "cams": _val(model, m["cams"]),
+                "variables": {k: _val(model, v) for k, v in m["vars"].items()},
+                "power_cycles": [_val(model, c) for c in m["cycles"]],
+            })
+        for x in MEMBERS:
+            slots = [{"slot": k, "epoch": _val(model, epoch)}
+                     for k, (valid, epoch) in enumerate(f.channels[x]) if _val(model, valid)]
+            row["links"].append({"from": names[x], "to": names[1 - x], "in_flight": slots})
+        if f.inputs and i < trace.length - 1:
+            row["inputs"] = []
+            for x in MEMBERS:
+                inp = f.inputs[x]
+                faults = sorted(k for k, t in inp["statuses"].items() if _val(model, t) != healthy[k])
+                ground = _val(model, inp["ground"])
+                entry = {
+                    "id": names[x], "ground": None if ground == NONE else ground,
+                    "event": _none(_val(model, inp["event"])),
+                    "bus_event": _none(_val(model, inp["bus_event"])),
+                    "bus_warning": _val(model, inp["warning"]),
+                    "diagnosis_changed": _val(model, inp["changed"]), "unhealthy": faults,
+                    "delivered": [k for k, (valid, _) in enumerate(trace.frames[i].channels[1 - x])
+                                  if _val(model, valid) and _val(model, f.link[1 - x]["deliver"][k])],
+                }
+                if ground and ground.startswith("role__"):
+                    entry["ground_epoch"] = _val(model, inp["ground_epoch"])
+                row["inputs"].append(entry)
+        steps.append(row)
+    return {"failing_step": trace.failing_step, "members": list(names), "steps": steps}
+
+
+def _none(v):
+    return None if v == NONE else v
+
+
+def table(cex: dict) -> str:
+    """The counterexample as an aligned text table, one line per member per step."""
+    head = ("step", "member", "bus", "app", "mode", "role", "regime", "epoch", "in flight",
+            "inputs")
+    rows = [head]
+    for st in cex["steps"]:
+        inputs = {e["id"]: e for e in st.get("inputs", [])}
+        for m, link in zip(st["members"], st["links"]):
+            inp = inputs.get(m["id"])
+            rows.append((str(st["step"]), m["id"], m["bus"], "up" if m["app_running"] else "down",
+                         m["mode"], m["role"], m["regime"], str(m["epoch"]),
+                         ",".join(f"e{s['epoch']}" for s in link["in_flight"]) or "-",
+                         _inputs_text(inp) if inp else ""))
+    widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    lines.append(f"property fails at step {cex['failing_step']}")
+    return "\n".join(lines)
+
+
+def _inputs_text(inp: dict) -> str:
+    parts = []
+    if inp["ground"]:
+        g = inp["ground"].replace("__", ":")
+        if "ground_epoch" in inp:
+            g += f"@e{inp['ground_epoch']}"
+        parts.append(f"ground {g}")
+    if inp["event"]:
+        parts.append(f"event {inp['event']}")
+    if inp["bus_event"]:
+        parts.append(f"bus {inp['bus_event']}")
+    if inp["bus_warning"]:
+        parts.append("bus warning")
+    if inp["diagnosis_changed"]:
+        parts.append("FD: " + (",".join(inp["unhealthy"]) or "healthy"))
+    elif inp["unhealthy"]:
+        parts.append("(unreported: " + ",".join(inp["unhealthy"]) + ")")
+    if inp["delivered"]:
+        parts.append("rx slot " + ",".join(map(str, inp["delivered"])))
+    return "; ".join(parts)
+
+
+def to_json(cex: dict) -> str:
+    return json.dumps(cex, indent=2, sort_keys=True)
