@@ -77,6 +77,9 @@ def _parser() -> argparse.ArgumentParser:
     decide.add_argument("--json", action="store_true", help="print a JSON object")
     decide.set_defaults(func=cmd_decide)
 
+    from .verify.command import register as register_prove
+    register_prove(sub)
+
     schema = sub.add_parser("schema", help="write the JSON Schemas of the spec files")
     schema.add_argument("--out", type=Path, default=Path("spec/schema"))
     schema.set_defaults(func=cmd_schema)

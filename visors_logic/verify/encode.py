@@ -355,7 +355,8 @@ class MemberEncoding:
             s = self.regime_fire(s, "fault_response", acc)
 
         # 5. fault response
-        d = self.decide(statuses, s["role"], s["regime"], s["on"], s["cycles"], s["prio"])
+        fr_regime = s["regime"]
+        d = self.decide(statuses, s["role"], fr_regime, s["on"], s["cycles"], s["prio"])
         run = ops.and_(up, inp["changed"])
         exe = ops.and_(run, ops.ne(d["level"], self.lvl(NONE)))
         s, sent, sent_epoch = self._execute(s, d, exe, statuses)
@@ -368,7 +369,7 @@ class MemberEncoding:
         send_valid = ops.or_(notice, sent)
         send_epoch = ops.ite(notice, notice_epoch, sent_epoch)
         return s, {"send": (send_valid, send_epoch), "decision": d, "fr_ran": run,
-                   "executed": exe, "stopping": stopping}
+                   "executed": exe, "stopping": stopping, "fr_regime": fr_regime}
 
     def _bus(self, s: State, cond_of: Callable[[str], Any]) -> State:
         ops = self.ops

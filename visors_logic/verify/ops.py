@@ -83,6 +83,11 @@ class PyOps:
         return v
 
 
+# Z3 declares an enumeration sort's name once per context, so sorts are shared by every Z3Ops
+# of a context: one sort per distinct tuple of values.
+_SORTS: dict[tuple[int, tuple[str, ...]], tuple[z3.SortRef, dict[str, Any]]] = {}
+
+
 class Z3Ops:
     """Symbolic semantics: Z3 Bool/Int/Real terms; each enum domain is one Z3 EnumSort."""
 
@@ -91,19 +96,18 @@ class Z3Ops:
     def __init__(self, ctx: z3.Context | None = None):
         self.ctx = ctx or z3.main_ctx()
         self.true, self.false = z3.BoolVal(True, self.ctx), z3.BoolVal(False, self.ctx)
-        self._sorts: dict[tuple[str, ...], tuple[z3.SortRef, dict[str, Any]]] = {}
 
     # -- enum sorts
     def sort(self, domain: Sequence[str]) -> z3.SortRef:
         return self._enum(tuple(domain))[0]
 
     def _enum(self, domain: tuple[str, ...]):
-        if domain not in self._sorts:
-            name = "E_" + "_".join(domain)
-            sort, consts = z3.EnumSort(name[:200] + f"_{len(self._sorts)}", [f"{v}" for v in domain],
-                                       ctx=self.ctx)
-            self._sorts[domain] = (sort, dict(zip(domain, consts)))
-        return self._sorts[domain]
+        key = (id(self.ctx), domain)
+        if key not in _SORTS:
+            name = f"E{len(_SORTS)}_" + "_".join(domain)[:120]
+            sort, consts = z3.EnumSort(name, list(domain), ctx=self.ctx)
+            _SORTS[key] = (sort, dict(zip(domain, consts)))
+        return _SORTS[key]
 
     def enum(self, domain: Sequence[str], value: str):
         sort, consts = self._enum(tuple(domain))

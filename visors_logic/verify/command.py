@@ -1,0 +1,77 @@
+"""``visors-logic prove``: run the named properties and report verdicts."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+EXIT_OK, EXIT_FAILED, EXIT_INVALID = 0, 1, 2
+
+
+def register(sub) -> None:
+    p = sub.add_parser("prove", help="prove the safety properties of a spec (exit 0 all proved, 1 not, 2 invalid)")
+    p.add_argument("spec_dir", type=Path)
+    p.add_argument("--format", choices=("text", "json", "junit"), default="text")
+    p.add_argument("--out", type=Path, help="write the report here instead of stdout")
+    p.add_argument("--only", nargs="+", metavar="NAME",
+                   help="check only these properties (a prefix such as 'l2' selects a group)")
+    p.add_argument("--bound", type=int, default=2, help="messages each ISL direction holds (default 2)")
+    p.add_argument("--bmc-depth", type=int, default=8, help="counterexample search depth (default 8)")
+    p.add_argument("--no-assumption-checks", action="store_true",
+                   help="skip re-proving without each assumption (faster)")
+    p.add_argument("--save-counterexamples", type=Path, metavar="DIR",
+                   help="write each counterexample as a replayable scenario YAML into DIR")
+    p.add_argument("--list", action="store_true", help="list the properties and exit")
+    p.add_argument("--verbose", "-v", action="store_true", help="show the counterexamples behind each assumption")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..cli import UsageError
+    from ..spec.load import load_spec
+    from . import report
+    from .properties import PROPERTIES
+    from .prove import Options, Prover, select
+
+    if args.list:
+        for prop in PROPERTIES:
+            print(f"{prop.name:40} {prop.kind:9} {prop.text}")
+        return EXIT_OK
+    spec = load_spec(args.spec_dir)
+    try:
+        props = select(args.only)
+    except KeyError as exc:
+        names = ", ".join(p.name for p in PROPERTIES)
+        raise UsageError(f"unknown property {exc.args[0]!r}; the properties are: {names}") from None
+    if args.bound < 1 or args.bmc_depth < 0:
+        raise UsageError("--bound must be >= 1 and --bmc-depth >= 0")
+    opts = Options(bound=args.bound, bmc_depth=args.bmc_depth,
+                   assumption_checks=not args.no_assumption_checks)
+    tty = sys.stderr.isatty()
+
+    def progress(msg: str) -> None:
+        if tty:
+            sys.stderr.write("\r\033[K" + msg)
+            sys.stderr.flush()
+
+    results = Prover(spec, opts, progress).run(props)
+    if tty:
+        sys.stderr.write("\r\033[K")
+    options = {"bound": opts.bound, "bmc_depth": opts.bmc_depth, "k_max": opts.k_max,
+               "assumption_checks": opts.assumption_checks}
+    if args.format == "json":
+        text = report.to_json(spec.name, str(args.spec_dir), results, options)
+    elif args.format == "junit":
+        text = report.to_junit(spec.name, results)
+    else:
+        text = report.to_text(spec.name, results, args.verbose)
+    if args.out:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(text if text.endswith("\n") else text + "\n", encoding="utf-8")
+        s = report.summary(results)
+        print(f"{spec.name}: {s['proved']}/{s['total']} proved; report written to {args.out}")
+    else:
+        print(text)
+    if args.save_counterexamples:
+        for path in report.save_counterexamples(results, str(args.spec_dir), args.save_counterexamples):
+            print(f"counterexample scenario: {path}", file=sys.stderr)
+    return EXIT_OK if all(r.status == "proved" for r in results) else EXIT_FAILED

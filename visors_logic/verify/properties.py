@@ -1,0 +1,194 @@
+"""The named properties: what ``visors-logic prove`` checks, each with a stable name.
+
+Three kinds:
+
+* ``table``: a check of the L2 or FD table alone (:mod:`.tables`);
+* ``invariant``: a predicate on the formation state that must hold in every reachable state;
+* ``step``: a predicate on every transition (state, inputs, next state) from a reachable state.
+
+Invariants and step properties are about the formation model of :mod:`.formation`: both
+members' generated transition relations, two lossy channels, arbitrary faults and ground
+commands restricted only by the spec's named assumptions.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable, Optional
+
+import z3
+
+from .encode import NONE
+from .formation import MEMBERS, Frame, FormationModel
+from . import tables
+
+
+@dataclass(frozen=True)
+class Property:
+    name: str
+    kind: str  # 'table' | 'invariant' | 'step'
+    text: str
+    cite: str
+    check: Optional[Callable] = None  # table: spec -> TableVerdict
+    invariant: Optional[Callable[[FormationModel, Frame], Any]] = None
+    step: Optional[Callable[[FormationModel, Frame, Frame, list], Any]] = None
+
+
+# ---------------------------------------------------------------- invariants
+
+def _never_both_active(M: FormationModel, f: Frame):
+    return z3.Implies(M.any_autonomous(f), z3.Not(M.both_active(f)))
+
+
+def _never_both_maneuvering(M: FormationModel, f: Frame):
+    both = z3.And(*[M.enc.maneuvering(m) for m in f.members])
+    return z3.Implies(M.any_autonomous(f), z3.Not(both))
+
+
+def _offnominal_roles(M: FormationModel, f: Frame):
+    off = [r for r in M.enc.offnominal_regimes]
+    return z3.Implies(z3.Or(*[M.in_regimes(m, off) for m in f.members]), z3.Not(M.both_active(f)))
+
+
+def _single_cam(M: FormationModel, f: Frame):
+    return z3.And(*[m["cams"] <= 1 for m in f.members])
+
+
+def _power_cycles(M: FormationModel, f: Frame):
+    limit = M.spec.fault_response.l1.power_cycle_limit
+    return z3.And(*[c <= limit for m in f.members for c in m["cycles"]])
+
+
+# ---------------------------------------------------------------- step properties
+
+def _no_ground_cmd(M, f, x):
+    return f.inputs[x]["ground"] == M.ops.enum(M.d.ground, NONE)
+
+
+def _safe_exit(M: FormationModel, f: Frame, g: Frame, outs):
+    enc = M.enc
+    safe, escape = enc.mode_c("safe"), enc.mode_c("escape")
+    parts = []
+    for x in MEMBERS:
+        m, n = f.members[x], g.members[x]
+        left = z3.And(m["mode"] == safe, _no_ground_cmd(M, f, x))
+        parts.append(z3.Implies(left, z3.Or(n["mode"] == safe, n["mode"] == escape)))
+    return z3.And(*parts)
+
+
+def _no_autonomy_on_ground(M: FormationModel, f: Frame, g: Frame, outs):
+    ground = [r.id for r in M.spec.regimes if not r.autonomous_transitions]
+    parts = []
+    for x in MEMBERS:
+        m, n = f.members[x], g.members[x]
+        quiet = z3.And(M.in_regimes(m, ground), _no_ground_cmd(M, f, x), n["app"])
+        same = z3.And(n["mode"] == m["mode"], n["role"] == m["role"], n["regime"] == m["regime"],
+                      *[n["vars"][v] == m["vars"][v] for v in M.enc.var_ids])
+        parts.append(z3.Implies(quiet, same))
+    return z3.And(*parts)
+
+
+def _no_autonomous_into_frp(M: FormationModel, f: Frame, g: Frame, outs):
+    hosts = M.enc.bus_c(M.spec.bus.hosts_software)
+    parts = []
+    for x in MEMBERS:
+        entered = z3.And(f.members[x]["bus"] != hosts, g.members[x]["bus"] == hosts)
+        parts.append(z3.Implies(entered, M.ground_is(f, x, "bus__")))
+    return z3.And(*parts)
+
+
+def _one_level(M: FormationModel, f: Frame, g: Frame, outs):
+    enc = M.enc
+    parts = []
+    for x in MEMBERS:
+        d = outs[x]["decision"]
+        lvl = d["level"]
+        parts += [
+            z3.Implies(d["act"] != enc.act(NONE), lvl == enc.lvl("L1")),
+            z3.Implies(d["role_resp"] != enc.rresp("no_switch"), lvl == enc.lvl("L2")),
+            z3.Implies(d["mode_resp"] == enc.mresp("escape"), lvl == enc.lvl("L3")),
+            z3.Implies(lvl == enc.lvl(NONE), z3.And(d["act"] == enc.act(NONE),
+                                                  d["role_resp"] == enc.rresp("no_switch"),
+                                                  d["mode_resp"] == enc.mresp("no_mode_switch"))),
+            z3.Implies(lvl == enc.lvl("L1"), z3.And(d["role_resp"] == enc.rresp("no_switch"),
+                                                  d["mode_resp"] == enc.mresp("no_mode_switch"))),
+        ]
+    return z3.And(*parts)
+
+
+def _l3_preempts(M: FormationModel, f: Frame, g: Frame, outs):
+    enc = M.enc
+    status = M.spec.fault_response.l3.status
+    parts = []
+    for x in MEMBERS:
+        # An FR call that runs (FD reported a changed diagnosis to running software), with the
+        # regime the member is in at that point of the step.
+        risk = z3.And(outs[x]["fr_ran"], f.inputs[x]["statuses"][status],
+                      enc.is_one_of(outs[x]["fr_regime"], enc.fr_regimes, enc.regime_c))
+        parts.append(z3.Implies(risk, outs[x]["decision"]["level"] == enc.lvl("L3")))
+    return z3.And(*parts)
+
+
+def _table(method: str):
+    def check(spec):
+        if method.startswith("fd."):
+            return {"fd.single_definition": tables.fd_single_definition,
+                    "fd.conditions_can_fire": tables.fd_conditions_can_fire}[method](spec)
+        return getattr(tables.L2Checker(spec), method)()
+    return check
+
+
+PROPERTIES: tuple[Property, ...] = (
+    Property("l2.complete", "table", "every L2 input combination matches a row",
+             "[FM] Figure 13: 'The row which has all matching binary values will be selected'",
+             check=_table("complete")),
+    Property("l2.deterministic", "table", "no two L2 rows match the same input",
+             "[FM] Strategy for Responding to Faults: 'a deterministic outcome can be predicted'",
+             check=_table("deterministic")),
+    Property("l2.role_wellformed", "table", "an active member never gets recv_switch, a passive never send_switch",
+             "[FM] Table 2 principle 5", check=_table("role_wellformed")),
+    Property("l2.congruent", "table",
+             "mirrored views (link up, some app running) give paired role responses and equal mode responses",
+             "[FM] 'both spacecraft will end up choosing a congruent role response ... and the same outcome'",
+             check=_table("congruent")),
+    Property("fd.single_definition", "table", "every status is diagnosed by exactly one monitor",
+             "[FM] Table 3", check=_table("fd.single_definition")),
+    Property("fd.conditions_can_fire", "table", "every monitor condition can be true for some telemetry",
+             "[FM] Table 3", check=_table("fd.conditions_can_fire")),
+    Property("formation.never_both_active", "invariant",
+             "while either member is in an autonomous regime, not both members are active",
+             "[FM] Table 2 principle 5: 'it ensures that both spacecraft cannot become active'",
+             invariant=_never_both_active),
+    Property("formation.never_both_maneuvering", "invariant",
+             "while either member is in an autonomous regime, not both members maneuver",
+             "[FM] 'the relative orbit is not designed for both spacecraft to maneuver at the same time'",
+             invariant=_never_both_maneuvering),
+    Property("regimes.offnominal_roles", "invariant",
+             "while either member is off-nominal the roles are passive-passive, active-passive or passive-active",
+             "[FM] Operating Regimes", invariant=_offnominal_roles),
+    Property("modes.single_cam_per_episode", "invariant",
+             "at most one autonomous entry into Escape (CAM) per episode (until the ground takes control)",
+             "[FM] 'future autonomous transitions to Escape mode prevented since one CAM should be sufficient'",
+             invariant=_single_cam),
+    Property("fr.power_cycle_bounded", "invariant",
+             "no subsystem is power cycled more than the limit in an episode",
+             "[FM] 'a subsystem is never power cycled more than a few times'", invariant=_power_cycles),
+    Property("modes.safe_exit_by_command_or_escape", "step",
+             "without a ground command, a member in Safe stays in Safe or goes to Escape",
+             "[CONOPS] 'The spacecraft cannot exit Safe mode without a ground command'", step=_safe_exit),
+    Property("modes.no_autonomous_in_ground_regime", "step",
+             "in the ground-controlled regime nothing changes mode, role, regime or mode variables but the ground",
+             "[FM] Operating Regimes: 'autonomous transitions between them are prohibited'",
+             step=_no_autonomy_on_ground),
+    Property("bus.no_autonomous_into_frp", "step",
+             "the bus enters Fine Reference Point only on a ground command",
+             "[FM] Figure 4: 'there are no autonomous transitions into FRP'", step=_no_autonomous_into_frp),
+    Property("fr.one_level_per_call", "step",
+             "every FR call prescribes one level, and only that level's kind of response",
+             "[FM] 'only one level of response (L1-3) should be prescribed each time the FR component is called'",
+             step=_one_level),
+    Property("fr.l3_preempts", "step",
+             "with a collision risk in a fault-response regime, FR answers at level L3",
+             "[FM] 'L3 faults ... are always handled separately and with first priority'", step=_l3_preempts),
+)
+
+BY_NAME = {p.name: p for p in PROPERTIES}

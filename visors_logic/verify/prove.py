@@ -1,0 +1,211 @@
+"""Run the named properties on a spec and produce verdicts (``visors-logic prove``).
+
+For the formation properties the procedure is:
+
+1. **Houdini** over the spec-generated candidate lemmas plus every invariant property; the
+   surviving conjunction holds initially and is inductive, so each surviving property is
+   *proved for all depths* (method ``houdini+1-induction``).
+2. An invariant that did not survive is searched for a counterexample by BMC up to
+   ``bmc_depth`` (``violated``), then tried by k-induction strengthened with the proved lemmas
+   (``proved`` by ``k-induction``), and otherwise reported ``bounded`` to the BMC depth.
+3. A step property is checked on one transition from any state satisfying the proved lemmas
+   (``proved`` by ``step-check``); if that fails, BMC looks for a reachable violation.
+4. **Assumptions**: the unsat core of the final inductive check (with each environment
+   assumption as a tracked literal) names the assumptions the proof used; each is then dropped
+   in turn, the proof redone, and where the property is no longer proved BMC searches for the
+   counterexample that shows why the assumption is needed.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable, Optional
+
+import z3
+
+from ..spec import ir
+from . import engine, lemmas, trace
+from .formation import FormationModel
+from .properties import BY_NAME, PROPERTIES, Property
+
+Progress = Callable[[str], None]
+
+
+@dataclass
+class Result:
+    name: str
+    status: str  # proved | violated | bounded | unknown
+    method: str
+    depth: Optional[int]
+    seconds: float
+    text: str
+    assumptions: list[str] = field(default_factory=list)
+    assumption_checks: list[dict] = field(default_factory=list)
+    counterexample: Optional[dict] = None
+    detail: str = ""
+
+    def as_dict(self) -> dict:
+        return {"name": self.name, "status": self.status, "method": self.method,
+                "depth": self.depth, "seconds": round(self.seconds, 4), "text": self.text,
+                "assumptions": self.assumptions, "assumption_checks": self.assumption_checks,
+                "counterexample": self.counterexample, "detail": self.detail}
+
+
+@dataclass
+class Options:
+    bound: int = 2            # channel slots per direction
+    bmc_depth: int = 8        # counterexample search depth
+    k_max: int = 3            # k-induction limit for invariants Houdini does not prove
+    assumption_checks: bool = True
+    timeout_ms: int = 120000
+
+
+def select(only: list[str] | None) -> list[Property]:
+    if not only:
+        return list(PROPERTIES)
+    chosen = []
+    for name in only:
+        matches = [p for p in PROPERTIES if p.name == name or p.name.startswith(name.rstrip("*.") + ".")]
+        if not matches:
+            raise KeyError(name)
+        chosen += [p for p in matches if p not in chosen]
+    return chosen
+
+
+class Prover:
+    def __init__(self, spec: ir.Spec, options: Options | None = None, progress: Progress | None = None):
+        self.spec = spec
+        self.opt = options or Options()
+        self.progress = progress or (lambda msg: None)
+        self.model = FormationModel(spec, bound=self.opt.bound)
+        self.candidates = lemmas.candidates(self.model)
+        self._houdini: dict[tuple[str, ...], engine.HoudiniResult] = {}
+
+    # ---------------------------------------------------------------- the run
+    def run(self, props: list[Property]) -> list[Result]:
+        results = []
+        for p in props:
+            self.progress(f"{p.name} ...")
+            t0 = time.perf_counter()
+            if p.kind == "table":
+                r = self._table(p)
+            elif p.kind == "invariant":
+                r = self._invariant(p)
+            else:
+                r = self._step(p)
+            r.seconds = time.perf_counter() - t0
+            self.progress(f"{p.name}: {r.status} ({r.seconds:.2f} s)")
+            results.append(r)
+        return results
+
+    def _table(self, p: Property) -> Result:
+        verdict = p.check(self.spec)
+        if verdict.holds:
+            return Result(p.name, "proved", "z3-table", None, 0.0, p.text)
+        return Result(p.name, "violated", "z3-table", None, 0.0, p.text,
+                      counterexample={"table": verdict.witness}, detail=verdict.detail)
+
+    # ---------------------------------------------------------------- invariants
+    def houdini(self, assumptions: tuple[str, ...]) -> engine.HoudiniResult:
+        if assumptions not in self._houdini:
+            cands = dict(self.candidates)
+            cands.update({f"P:{p.name}": p.invariant for p in PROPERTIES if p.kind == "invariant"})
+            self._houdini[assumptions] = engine.houdini(self.model, cands, assumptions, self.opt.timeout_ms)
+        return self._houdini[assumptions]
+
+    def proved_lemmas(self, assumptions: tuple[str, ...]) -> dict:
+        h = self.houdini(assumptions)
+        cands = dict(self.candidates)
+        cands.update({f"P:{p.name}": p.invariant for p in PROPERTIES if p.kind == "invariant"})
+        return {n: cands[n] for n in h.kept}
+
+    def _proves(self, p: Property, assumptions: tuple[str, ...]) -> Optional[str]:
+        """The method by which ``p`` is proved under ``assumptions``, or None."""
+        kept = self.proved_lemmas(assumptions)
+        if p.kind == "invariant":
+            if f"P:{p.name}" in kept:
+                return f"houdini+1-induction ({len(kept)} lemmas)"
+            k = engine.k_induction(self.model, kept, p.invariant, self.opt.k_max, assumptions,
+                                   self.opt.timeout_ms)
+            return f"k-induction (k={k}, {len(kept)} lemmas)" if k else None
+        r, _ = engine.check_step(self.model, kept, p.step, assumptions, self.opt.timeout_ms)
+        return f"step-check under {len(kept)} proved lemmas" if r == z3.unsat else None
+
+    def _invariant(self, p: Property) -> Result:
+        full = self.model.assumption_ids
+        method = self._proves(p, full)
+        if method:
+            return self._with_assumptions(Result(p.name, "proved", method, None, 0.0, p.text), p)
+        bad = lambda u, i: z3.Not(p.invariant(self.model, u.frame(i)))
+        return self._search(p, bad)
+
+    def _step(self, p: Property) -> Result:
+        full = self.model.assumption_ids
+        method = self._proves(p, full)
+        if method:
+            return self._with_assumptions(Result(p.name, "proved", method, None, 0.0, p.text), p)
+        return self._search(p, self._step_bad(p))
+
+    def _step_bad(self, p: Property):
+        def bad(u, i):
+            t, outs = u.step(i)
+            return z3.Not(p.step(self.model, u.frame(i), u.frame(i + 1), outs))
+        return bad
+
+    def _search(self, p: Property, bad) -> Result:
+        depth = self.opt.bmc_depth
+        tr = engine.bmc(self.model, bad, depth, self.model.assumption_ids, self.opt.timeout_ms,
+                        progress=lambda i: self.progress(f"{p.name}: BMC depth {i}"))
+        if tr is not None:
+            if p.kind == "step":
+                tr.length = tr.failing_step + 2
+            cex = trace.decode(self.model, tr)
+            return Result(p.name, "violated", "bmc", tr.failing_step, 0.0, p.text, counterexample=cex,
+                          detail=f"counterexample of {tr.failing_step} steps")
+        return Result(p.name, "bounded", "bmc", depth, 0.0, p.text,
+                      detail=f"no counterexample up to depth {depth}; not proved for all depths")
+
+    # ---------------------------------------------------------------- assumptions
+    def _core(self, p: Property) -> list[str]:
+        """Assumptions in the unsat core of the final inductive check for ``p``."""
+        full = self.model.assumption_ids
+        kept = self.proved_lemmas(full)
+        if p.kind == "invariant":
+            conj = lambda M, f, g, outs: z3.And(*[pred(M, g) for pred in kept.values()])
+        else:
+            conj = p.step
+        r, core = engine.check_step(self.model, kept, conj, full, self.opt.timeout_ms, track=True)
+        return core if r == z3.unsat else list(full)
+
+    def _with_assumptions(self, result: Result, p: Property) -> Result:
+        core = self._core(p)
+        needed, checks = [], []
+        for a in core:
+            rest = tuple(x for x in self.model.assumption_ids if x != a)
+            if not self.opt.assumption_checks:
+                needed.append(a)
+                continue
+            if self._proves(p, rest):
+                checks.append({"dropped": a, "result": "still proved"})
+                continue
+            needed.append(a)
+            bad = (lambda u, i: z3.Not(p.invariant(self.model, u.frame(i)))) if p.kind == "invariant" \
+                else self._step_bad(p)
+            tr = engine.bmc(self.model, bad, self.opt.bmc_depth, rest, self.opt.timeout_ms)
+            if tr is None:
+                checks.append({"dropped": a, "result": "not proved",
+                               "counterexample": None,
+                               "detail": f"no counterexample up to depth {self.opt.bmc_depth}"})
+            else:
+                if p.kind == "step":
+                    tr.length = tr.failing_step + 2
+                checks.append({"dropped": a, "result": "violated", "steps": tr.failing_step,
+                               "counterexample": trace.decode(self.model, tr)})
+        result.assumptions = needed
+        result.assumption_checks = checks
+        return result
+
+
+def prove(spec: ir.Spec, only: list[str] | None = None, options: Options | None = None,
+          progress: Progress | None = None) -> list[Result]:
+    return Prover(spec, options, progress).run(select(only))

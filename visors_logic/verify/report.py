@@ -1,0 +1,126 @@
+"""Prove reports: text, JSON and JUnit XML, and counterexamples saved as replayable scenarios.
+
+Every property has a stable name, a verdict, a method, a depth, a time and, when it fails, a
+counterexample (step-by-step table in text, structured in JSON). Counterexamples are written as
+scenario files (YAML) that ``visors-logic sim`` replays.
+"""
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+from typing import Iterable
+from xml.sax.saxutils import escape, quoteattr
+
+import yaml
+
+from . import trace
+from .prove import Result
+
+
+def summary(results: list[Result]) -> dict:
+    counts = {k: sum(r.status == k for r in results) for k in ("proved", "violated", "bounded", "unknown")}
+    counts["total"] = len(results)
+    counts["seconds"] = round(sum(r.seconds for r in results), 3)
+    return counts
+
+
+def to_json(spec_name: str, spec_dir: str, results: list[Result], options: dict) -> str:
+    doc = {"spec": spec_name, "spec_dir": spec_dir, "options": options,
+           "properties": [r.as_dict() for r in results], "summary": summary(results)}
+    return json.dumps(doc, indent=2, sort_keys=True)
+
+
+def to_text(spec_name: str, results: list[Result], verbose: bool = False) -> str:
+    width = max(len(r.name) for r in results) if results else 10
+    lines = [f"spec {spec_name}: {len(results)} properties"]
+    for r in results:
+        depth = f" depth {r.depth}" if r.depth is not None else ""
+        lines.append(f"  {r.status.upper():9} {r.name.ljust(width)}  {r.method}{depth}  {r.seconds:.2f}s")
+        if r.assumptions:
+            lines.append(f"            assumes: {', '.join(r.assumptions)}")
+        for c in r.assumption_checks:
+            if c["result"] == "violated":
+                lines.append(f"            without {c['dropped']}: counterexample in {c['steps']} steps")
+            elif c["result"] == "not proved":
+                lines.append(f"            without {c['dropped']}: not proved ({c.get('detail', '')})")
+        if r.status != "proved" and r.detail:
+            lines.append(f"            {r.detail}")
+        if r.counterexample:
+            if "steps" in r.counterexample:
+                lines.append(_indent(trace.table(r.counterexample), 12))
+            else:
+                lines.append(_indent(json.dumps(r.counterexample, sort_keys=True), 12))
+        if verbose:
+            for c in r.assumption_checks:
+                if c.get("counterexample"):
+                    lines.append(f"            counterexample without {c['dropped']}:")
+                    lines.append(_indent(trace.table(c["counterexample"]), 12))
+    s = summary(results)
+    lines.append(f"{s['proved']} proved, {s['violated']} violated, {s['bounded']} bounded, "
+                 f"{s['unknown']} unknown in {s['seconds']:.1f} s")
+    return "\n".join(lines)
+
+
+def to_junit(spec_name: str, results: list[Result]) -> str:
+    s = summary(results)
+    failures = s["violated"] + s["bounded"] + s["unknown"]
+    out = ['<?xml version="1.0" encoding="UTF-8"?>',
+           f'<testsuite name={quoteattr("prove " + spec_name)} tests="{len(results)}" '
+           f'failures="{failures}" errors="0" time="{s["seconds"]:.3f}">']
+    for r in results:
+        out.append(f'  <testcase classname={quoteattr(spec_name)} name={quoteattr(r.name)} time="{r.seconds:.3f}">')
+        if r.status != "proved":
+            body = r.detail
+            if r.counterexample and "steps" in r.counterexample:
+                body += "\n" + trace.table(r.counterexample)
+            out.append(f'    <failure type={quoteattr(r.status)} message={quoteattr(r.status + ": " + r.method)}>'
+                       f'{escape(body)}</failure>')
+        out.append(f"    <system-out>{escape('method: ' + r.method + '; assumes: ' + ', '.join(r.assumptions))}</system-out>")
+        out.append("  </testcase>")
+    out.append("</testsuite>")
+    return "\n".join(out) + "\n"
+
+
+def _indent(text: str, n: int) -> str:
+    pad = " " * n
+    return "\n".join(pad + line for line in text.splitlines())
+
+
+def scenario(result_name: str, spec_dir: str, cex: dict) -> dict:
+    """A counterexample as a scenario the simulation can replay, step by step (1 step = 1 s)."""
+    steps = []
+    for st in cex["steps"]:
+        for entry in st.get("inputs", []):
+            item = {k: v for k, v in entry.items() if v not in (None, False, [], {})}
+            if len(item) > 1:
+                steps.append({"t": float(st["step"]), **item})
+    start = cex["steps"][0]
+    return {
+        "kind": "scenario",
+        "name": f"cex_{re.sub(r'[^a-z0-9_]', '_', result_name.lower())}",
+        "description": f"Counterexample to {result_name} found by visors-logic prove",
+        "spec": spec_dir,
+        "source": "prove",
+        "property": result_name,
+        "failing_step": cex["failing_step"],
+        "initial": [{"id": m["id"], "bus": m["bus"], "app_running": m["app_running"], "mode": m["mode"],
+                     "role": m["role"], "regime": m["regime"], "epoch": m["epoch"]}
+                    for m in start["members"]],
+        "replay": steps,
+        "expected_trace": [{"step": st["step"], "members": [
+            {k: m[k] for k in ("id", "bus", "app_running", "mode", "role", "regime", "epoch")}
+            for m in st["members"]]} for st in cex["steps"]],
+    }
+
+
+def save_counterexamples(results: Iterable[Result], spec_dir: str, out_dir: Path) -> list[Path]:
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for r in results:
+        if r.counterexample and "steps" in r.counterexample:
+            doc = scenario(r.name, spec_dir, r.counterexample)
+            path = out_dir / f"{doc['name']}.yaml"
+            path.write_text(yaml.safe_dump(doc, sort_keys=False), encoding="utf-8")
+            written.append(path)
+    return written
