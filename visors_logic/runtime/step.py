@@ -67,7 +67,7 @@ class Runtime:
         spec = self.spec
         state = AgentState(
             bus=spec.bus.initial, app_running=False, mode=spec.mode_initial,
-            role=spec.role_switch.role_on_boot, regime=spec.role_switch.regime_on_boot,
+            role=self.passive, regime=spec.role_switch.regime_on_boot,
             variables=self.variables_initial, epoch=spec.role_switch.epoch_initial,
             episode_priority=-1, power_cycles=(0,) * len(self.subsystems),
             subsystem_on=(True,) * len(self.subsystems))
@@ -83,8 +83,9 @@ class Runtime:
             episode_priority=-1, power_cycles=(0,) * len(self.subsystems))
 
     def stop(self, state: AgentState) -> AgentState:
-        """The HSA stops: a stopped app holds no role (it boots passive, roles.yaml)."""
-        return state.evolve(app_running=False, role=self.spec.role_switch.role_on_boot)
+        """The HSA stops: software that is not running holds no role, so it reads passive
+        (non-maneuvering) until it boots with ``role_on_boot``."""
+        return state.evolve(app_running=False, role=self.passive)
 
     def maneuvering(self, state: AgentState) -> bool:
         """Whether this member may maneuver now (by its own software, in any regime)."""

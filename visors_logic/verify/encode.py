@@ -237,7 +237,7 @@ class MemberEncoding:
     def stop(self, s: State) -> State:
         out = dict(s)
         out["app"] = self.ops.false
-        out["role"] = self.role_c(self.spec.role_switch.role_on_boot)
+        out["role"] = self.role_c(self.passive)
         return out
 
     # ---------------------------------------------------------------- fault response

@@ -41,7 +41,7 @@ def candidates(model: FormationModel) -> dict[str, Pred]:
     fr = spec.fault_response
     out: dict[str, Pred] = {}
     active = enc.role_c(enc.active)
-    boot_role = enc.role_c(spec.role_switch.role_on_boot)
+    boot_role = enc.role_c(enc.passive)
     hosts = enc.bus_c(spec.bus.hosts_software)
     priorities = sorted({-1, fr.l1.priority, fr.l3.priority, *(r.priority for r in fr.l2.rows)})
     ground = [r.id for r in spec.regimes if not r.autonomous_transitions]

@@ -13,6 +13,7 @@ from typing import Any
 
 import z3
 
+from ..runtime.step import APP_STATUS
 from .encode import NONE
 from .formation import MEMBERS, Frame, FormationModel
 
@@ -112,8 +113,9 @@ def _inputs_text(inp: dict) -> str:
         parts.append("bus warning")
     if inp["diagnosis_changed"]:
         parts.append("FD: " + (",".join(inp["unhealthy"]) or "healthy"))
-    elif inp["unhealthy"]:
-        parts.append("(unreported: " + ",".join(inp["unhealthy"]) + ")")
+    elif APP_STATUS in inp["unhealthy"]:
+        # An unreported diagnosis does not reach FR; only the assert handler reads it.
+        parts.append(f"FSW assert ({APP_STATUS}=0)")
     if inp["delivered"]:
         parts.append("rx slot " + ",".join(map(str, inp["delivered"])))
     return "; ".join(parts)
