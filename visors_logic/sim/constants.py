@@ -83,8 +83,10 @@ class ExponentialAtmosphere:
 # "Exponential Atmospheric Model" (derived from CIRA-72 / U.S. Standard Atmosphere 1976 for a
 # moderate solar activity). Columns: base altitude [km], nominal density [kg/m^3], scale height
 # [km]. Around the VISORS altitude (500-700 km) it gives 6.97e-13 kg/m^3 at 500 km,
-# 1.45e-13 kg/m^3 at 600 km and 3.61e-14 kg/m^3 at 700 km. The table is not continuous at band
-# edges (about 3 % at 600 km); only the truth model crosses edges, and only if an orbit does.
+# 1.45e-13 kg/m^3 at 600 km and 3.61e-14 kg/m^3 at 700 km. The density is continuous at the band
+# edges to the tabulated digits (each base density is the previous band evaluated there; checked
+# in tests/sim/test_dynamics.py); only its log-slope 1/H jumps, so an orbit that straddles an
+# edge sees no density jump.
 _VALLADO_TABLE_KM = (
     (0.0, 1.225, 7.249),
     (25.0, 3.899e-2, 6.349),

@@ -7,8 +7,8 @@ Conventions (SI units, radians):
 * Nonsingular elements: array [..., 6] = (a, e_x, e_y, i, RAAN, u) with the eccentricity
   vector e_x = e cos(omega), e_y = e sin(omega) and the *mean* argument of latitude
   u = omega + M. They stay well defined for near-circular orbits (omega is not needed).
-* Quasi-nonsingular relative orbital elements (ROE) of D'Amico (PhD thesis, TU Delft 2010,
-  eq. 2.2; Koenig, Guffanti & D'Amico, JGCD 40(7) 2017, eq. 2), array [..., 6] =
+* Quasi-nonsingular relative orbital elements (ROE) of D'Amico (PhD thesis, TU Delft 2010;
+  Koenig, Guffanti & D'Amico, JGCD 40(7) 2017, section II), array [..., 6] =
   (da, dlambda, dex, dey, dix, diy), all dimensionless; multiply by the chief semi-major axis
   to get metres:
 
@@ -228,7 +228,7 @@ def sun_synchronous_inclination(a_m: float, e: float = 0.0, mu: float = MU_EARTH
                                 node_rate_rad_s: float = SUN_SYNCHRONOUS_RATE_RAD_S) -> float:
     """Inclination [rad] whose first-order J2 nodal precession equals the Sun's mean motion.
 
-    Solves  dRAAN/dt = -3/2 n J2 (R_E / p)^2 cos i = node_rate  (Vallado 4th ed. eq. 9-41) for i,
+    Solves  dRAAN/dt = -3/2 n J2 (R_E / p)^2 cos i = node_rate  (Vallado 4th ed., ch. 9) for i,
     with p = a (1 - e^2). About 97.79 deg for a 600 km circular orbit.
     """
     p = a_m * (1.0 - e * e)

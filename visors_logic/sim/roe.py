@@ -13,15 +13,16 @@ Models (all first order in the ROE, for near-circular chiefs):
   from differential nodal regression, and the J2 couplings of da and dix into dlambda.
   kappa = 3/4 J2 R_E^2 sqrt(mu) / (a^(7/2) eta^4) = 3/4 n J2 (R_E/a)^2 / eta^4.
 * Differential drag: a constant rate of da, d(da)/dt = -(B_d - B_c) rho v F (F: atmosphere
-  co-rotation factor), entering like Koenig et al.'s augmented drag state: it integrates into da
-  and, through the same couplings as da, quadratically into dlambda (and e/i-vector terms).
-* ROE -> RTN: the linear near-circular map (D'Amico 2010 thesis eq. 2.14-2.15)
+  co-rotation factor, rho: orbit-averaged density, see decay_rate), entering like Koenig et
+  al.'s augmented drag state: it integrates into da and, through the same couplings as da,
+  quadratically into dlambda (and e/i-vector terms).
+* ROE -> RTN: the linear near-circular map (D'Amico, PhD thesis, TU Delft 2010, ch. 2)
       r_R/a = da - dex cos u - dey sin u          v_R/(a n) = dex sin u - dey cos u
       r_T/a = dlambda + 2 dex sin u - 2 dey cos u v_T/(a n) = -3/2 da + 2 dex cos u + 2 dey sin u
       r_N/a = dix sin u - diy cos u               v_N/(a n) = dix cos u + diy sin u
   with u the chief's mean argument of latitude (the -3/2 n da t along-track drift lives in
   dlambda(t)). Neglects terms of order e_c * |x| and |x|^2.
-* Impulses: Gauss variational equations for near-circular orbits (D'Amico 2010 eq. 2.38),
+* Impulses: Gauss variational equations for near-circular orbits (D'Amico 2010, ch. 2),
   dv = (dv_R, dv_T, dv_N) applied by the deputy at argument of latitude u, v = n a:
       da = 2 dv_T / v            dlambda = -2 dv_R / v
       dex = (sin u dv_R + 2 cos u dv_T) / v     dey = (-cos u dv_R + 2 sin u dv_T) / v
@@ -44,6 +45,7 @@ from .constants import (J2_EARTH, MU_EARTH_M3_S2, OMEGA_EARTH_RAD_S, R_EARTH_M, 
                         ExponentialAtmosphere)
 from .elements import (A, EX, EY, INC, RAAN, TWO_PI, U, mean_motion, roe_from_nonsingular,
                        state_to_nonsingular)
+from .truth import ForceModel, propagate
 
 
 @dataclass(frozen=True)
@@ -135,33 +137,49 @@ def nodal_period(a_m: float, e: float, i_rad: float) -> float:
     return TWO_PI / J2Factors.of(a_m, e, i_rad).arg_latitude_rate
 
 
-def decay_rate(a_m: float, i_rad: float, ballistic_m2_kg: float,
+def mean_radius(a_m: float, i_rad: float, r_earth_m: float = R_EARTH_M, j2: float = J2_EARTH) -> float:
+    """Orbit-averaged radius [m] of a near-circular orbit of mean semi-major axis a under J2.
+
+    r_mean = a [1 - 3/4 J2 (R_E/a)^2 (3 cos^2 i - 1)], the constant part of the first-order
+    (Kozai/Brouwer) short-period radial correction: 3.9 km above a for a 600 km
+    sun-synchronous orbit, which is ~5 % in density (checked against the truth model in
+    tests/sim/test_roe.py).
+    """
+    return a_m * (1.0 - 0.75 * j2 * (r_earth_m / a_m) ** 2 * (3.0 * math.cos(i_rad) ** 2 - 1.0))
+
+
+def decay_rate(a_m: float, i_rad: float, ballistic_m2_kg: float, e: float = 0.0,
                atmosphere: ExponentialAtmosphere = VALLADO_ATMOSPHERE,
                mu: float = MU_EARTH_M3_S2, r_earth_m: float = R_EARTH_M,
-               earth_rotation_rad_s: float = OMEGA_EARTH_RAD_S) -> float:
-    """Mean semi-major-axis decay da/dt [m/s] of a circular orbit under drag.
+               earth_rotation_rad_s: float = OMEGA_EARTH_RAD_S, j2: bool = True) -> float:
+    """Orbit-averaged semi-major-axis decay da/dt [m/s] of a near-circular orbit under drag.
 
-    From dE/dt = v . a_drag with a_drag = -1/2 B rho |v_rel| v_rel: da/dt = -B rho sqrt(mu a) F,
-    where F = (1 - w_E a cos i / v)^2 accounts (to first order in w_E a / v ~ 0.07) for the
-    co-rotating atmosphere (about 1.018 for a sun-synchronous orbit). rho is taken at the mean
-    altitude a - R_E.
+    From dE/dt = v . a_drag with a_drag = -1/2 B rho |v_rel| v_rel, a circular orbit decays at
+    da/dt = -B rho sqrt(mu a) F, where F = (1 - w_E a cos i / v)^2 accounts (to first order in
+    w_E a / v ~ 0.07) for the co-rotating atmosphere (about 1.018 for a sun-synchronous orbit).
+    rho is the density at the mean radius (mean_radius, if j2) times I0(a e / H), the orbit
+    average of exp(a e cos E / H) for a small eccentricity (King-Hele, "Satellite Orbits in an
+    Atmosphere", 1987, leading term; +1.6 % for e = 2.6e-3 at 600 km).
     """
     v = math.sqrt(mu / a_m)
     wind = (1.0 - earth_rotation_rad_s * a_m * math.cos(i_rad) / v) ** 2
-    rho = float(atmosphere.density(a_m - r_earth_m))
+    r_mean = mean_radius(a_m, i_rad, r_earth_m) if j2 else a_m
+    altitude = r_mean - r_earth_m
+    rho = float(atmosphere.density(altitude)) * float(np.i0(a_m * e / atmosphere.scale_height(altitude)))
     return -ballistic_m2_kg * rho * math.sqrt(mu * a_m) * wind
 
 
 def differential_drag_rate(a_m: float, i_rad: float, ballistic_chief_m2_kg: float,
-                           ballistic_deputy_m2_kg: float,
-                           atmosphere: ExponentialAtmosphere = VALLADO_ATMOSPHERE) -> float:
+                           ballistic_deputy_m2_kg: float, e: float = 0.0,
+                           atmosphere: ExponentialAtmosphere = VALLADO_ATMOSPHERE,
+                           j2: bool = True) -> float:
     """d(da)/dt [1/s] of the dimensionless relative semi-major axis from differential drag.
 
     da = (a_d - a_c)/a_c, so to first order d(da)/dt = (a_d' - a_c')/a_c
-    = -(B_d - B_c) rho v F (see decay_rate).
+    = -(B_d - B_c) rho v F (see decay_rate for rho and F).
     """
-    return (decay_rate(a_m, i_rad, ballistic_deputy_m2_kg, atmosphere)
-            - decay_rate(a_m, i_rad, ballistic_chief_m2_kg, atmosphere)) / a_m
+    return (decay_rate(a_m, i_rad, ballistic_deputy_m2_kg, e, atmosphere, j2=j2)
+            - decay_rate(a_m, i_rad, ballistic_chief_m2_kg, e, atmosphere, j2=j2)) / a_m
 
 
 @dataclass(frozen=True)
@@ -365,3 +383,28 @@ def mean_state_by_averaging(times_s: np.ndarray, chief_states: np.ndarray,
     mean[RAAN] = np.unwrap(chief[:, RAAN]).mean() % TWO_PI
     mean[U] = np.unwrap(chief[:, U]).mean() % TWO_PI
     return float(t.mean()), ChiefOrbit.from_array(mean), roe.mean(axis=0)
+
+
+def mean_state_from_truth(chief_state: np.ndarray, deputy_state: np.ndarray,
+                          ballistic_m2_kg: tuple[float, float] = (0.0, 0.0),
+                          force: ForceModel = ForceModel(), samples_per_orbit: int = 600,
+                          step_s: float = 5.0) -> tuple[float, ChiefOrbit, np.ndarray]:
+    """Mean chief elements and mean ROE of a truth formation, for initialising the fast model.
+
+    Propagates the pair over one nodal period with the truth model and applies
+    mean_state_by_averaging. The period is first estimated from the osculating elements (whose
+    semi-major axis differs from the mean one by up to ~10 km at 600 km because of J2), then
+    recomputed from the first-pass mean elements and the averaging redone. Returns
+    (t_mid, chief, roe) with t_mid in seconds after the epoch of the given states.
+    """
+    states = np.array([chief_state, deputy_state], dtype=float)
+    osc = state_to_nonsingular(states[0])
+    period = nodal_period(osc[A], math.hypot(osc[EX], osc[EY]), osc[INC])
+    for _ in range(2):
+        traj = propagate(states, ballistic_m2_kg, period, step_s=step_s, force=force,
+                         output_step_s=period / samples_per_orbit)
+        k = samples_per_orbit
+        t_mid, chief, roe = mean_state_by_averaging(traj.times_s[:k], traj.states[:k, 0],
+                                                    traj.states[:k, 1])
+        period = nodal_period(chief.a_m, chief.eccentricity, chief.i_rad)
+    return t_mid, chief, roe

@@ -13,7 +13,7 @@ Formation-Flying Spacecraft Using an Eccentricity/Inclination Vector Separation"
 For da = 0 the minimum RN distance over an orbit is the ellipse's semi-minor axis, i.e. the
 smallest singular value of the 2x2 matrix [[-dex, -dey], [-diy, dix]], whose determinant is
 -de.di and Frobenius norm^2 |de|^2 + |di|^2. Written in the cancellation-free form of D'Amico &
-Montenbruck (2006, eq. 16):
+Montenbruck (2006):
 
     d_min = sqrt(2) a |de . di| / sqrt(|de|^2 + |di|^2 + |de + di| |de - di|).
 
@@ -46,7 +46,7 @@ def min_rn_separation(delta_e: np.ndarray, delta_i: np.ndarray, a_m: float | np.
                       ) -> np.ndarray:
     """Closed-form minimum RN-plane separation [m] of relative e/i vectors [..., 2] (da = 0).
 
-    D'Amico & Montenbruck (2006) eq. 16; with a_m = 1 the result is dimensionless.
+    D'Amico & Montenbruck (2006); with a_m = 1 the result is dimensionless.
     """
     de = np.asarray(delta_e, dtype=float)
     di = np.asarray(delta_i, dtype=float)
@@ -161,15 +161,17 @@ def _lipschitz_bound(model: RelativeOrbitModel, roe0: np.ndarray, cov0: np.ndarr
 
 def next_time_below(model: RelativeOrbitModel, roe0: np.ndarray, covariance0: np.ndarray,
                     threshold_m: float = GNC046_THRESHOLD_M, horizon_s: float = GNC046_HORIZON_S,
-                    n_sigma: float = 3.0, grid_step_s: float = 10.0, tol_s: float = 1e-3
-                    ) -> float | None:
+                    n_sigma: float = 3.0, grid_step_s: float = 10.0, tol_s: float = 1e-3,
+                    resolution_m: float = 1e-3) -> float | None:
     """First time [s after the model epoch] within horizon_s at which the RN-plane separation
-    minus n_sigma sigma drops below threshold_m, or None (GNC-046).
+    minus n_sigma sigma (rn_margin) drops below threshold_m, or None (GNC-046).
 
-    The margin is evaluated on a grid (vectorised); an interval is inspected further only if a
-    Lipschitz lower bound of the margin on it falls below the threshold, so short dips between
-    grid points are not missed. Inspected intervals are subdivided 16-fold (in time order) until
-    tol_s; the returned time is within tol_s after the first crossing.
+    The margin is evaluated on a grid (vectorised). An interval is inspected further only if a
+    sample at its end is below the threshold or a Lipschitz lower bound of the margin on it is
+    more than resolution_m below the threshold, so dips between grid points deeper than
+    resolution_m are never missed, whatever grid_step_s. Inspected intervals are subdivided
+    16-fold, in time order, down to tol_s; the returned time is the first sample found below the
+    threshold, at most tol_s after the first crossing.
     """
     x0 = np.asarray(roe0, dtype=float).reshape(6)
     cov0 = np.asarray(covariance0, dtype=float).reshape(6, 6)
@@ -183,7 +185,8 @@ def next_time_below(model: RelativeOrbitModel, roe0: np.ndarray, covariance0: np
         dt = t_nodes[1] - t_nodes[0]
         lip = _lipschitz_bound(model, x0, cov0, t_nodes, n_sigma)
         lower = 0.5 * (m_nodes[:-1] + m_nodes[1:] - lip * dt)
-        for k in np.flatnonzero(lower < threshold_m):
+        inspect = (m_nodes[1:] < threshold_m) | (lower < threshold_m - resolution_m)
+        for k in np.flatnonzero(inspect):
             if dt <= tol_s:
                 if m_nodes[k + 1] < threshold_m:
                     return float(t_nodes[k + 1])

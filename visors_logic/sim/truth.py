@@ -4,7 +4,8 @@ Each spacecraft obeys
 
     r'' = -mu r / |r|^3 + a_J2(r) - 1/2 B rho(|r| - R_E) |v_rel| v_rel,   v_rel = v - w_E x r,
 
-with the standard J2 zonal acceleration (Vallado 4th ed. eq. 8-30), a per-spacecraft ballistic
+with the standard J2 zonal acceleration (gradient of the J2 potential, Vallado 4th ed. ch. 8;
+checked against the potential in tests), a per-spacecraft ballistic
 coefficient B = Cd A / m [m^2/kg], the piecewise exponential density of constants.py and an
 atmosphere co-rotating with the Earth (w_E along the ECI z axis). The ECI frame is treated as
 aligned with the Earth's rotation axis (no precession/nutation/polar motion), which is exact for
@@ -12,9 +13,11 @@ a zonal field and harmless for drag.
 
 Integration is classical fixed-step RK4. Spacecraft are independent between impulses, so a
 propagation integrates them one after the other: for a few spacecraft a hand-unrolled scalar
-kernel (math module, locals only) runs roughly 30x faster than numpy on (N, 6) arrays, whose
-per-call overhead dominates for tiny arrays; for many spacecraft (Monte Carlo) the numpy kernel,
+kernel (math module, locals only) runs 15-30x faster than numpy on (N, 6) arrays, whose per-call
+overhead dominates for tiny arrays; beyond ~64 spacecraft (Monte Carlo) the numpy kernel,
 vectorised over N, wins. Both implement the same equations and are tested against each other.
+A one-day 1 s-step run of two spacecraft takes ~0.55 s; with step_s = 10 s and 1 s dense output
+it takes ~0.1 s with relative-position differences below 0.1 mm.
 
 Impulsive manoeuvres are velocity jumps given in the RTN frame of the manoeuvring spacecraft.
 Relative motion is expressed in the chief's rotating RTN frame (R radial, N along the orbit
@@ -32,10 +35,10 @@ import numpy as np
 from .constants import (J2_EARTH, MU_EARTH_M3_S2, OMEGA_EARTH_RAD_S, R_EARTH_M, VALLADO_ATMOSPHERE,
                         ExponentialAtmosphere)
 
-#: Below this many spacecraft the scalar RK4 kernel is used by default (measured crossover,
-#: see benchmarks/bench_dynamics.py; numpy's per-call overhead is ~1 us, a scalar
-#: spacecraft-step ~3 us).
-SCALAR_KERNEL_MAX_SPACECRAFT = 24
+#: Up to this many spacecraft the scalar RK4 kernel is used by default. Measured crossover
+#: (benchmarks/bench_dynamics.py): a scalar spacecraft-step costs ~3 us whatever N; the numpy
+#: kernel costs ~170 us per step plus ~1 us per spacecraft, so they break even near N = 64.
+SCALAR_KERNEL_MAX_SPACECRAFT = 64
 
 
 @dataclass(frozen=True)
@@ -162,8 +165,8 @@ def _rk4_scalar(state: Sequence[float], ballistic: float, n_steps: int, h: float
     hh, h6, h3 = 0.5 * h, h / 6.0, h / 3.0
     band = _band_getter(force, ballistic)
     lo, hi, c_d, e0, ih = band(sqrt(x * x + y * y + z * z))
-    out = [(x, y, z, vx, vy, vz)]
-    append = out.append
+    out = [x, y, z, vx, vy, vz]  # flat list of floats: untracked by the cyclic GC
+    extend = out.extend
     for _ in range(n_steps):
         # Stage 1 at (x, v).
         r2 = x * x + y * y + z * z; r = sqrt(r2)
@@ -202,8 +205,8 @@ def _rk4_scalar(state: Sequence[float], ballistic: float, n_steps: int, h: float
         vx += h6 * (a1x + a4x) + h3 * (a2x + a3x)
         vy += h6 * (a1y + a4y) + h3 * (a2y + a3y)
         vz += h6 * (a1z + a4z) + h3 * (a2z + a3z)
-        append((x, y, z, vx, vy, vz))
-    return np.array(out)
+        extend((x, y, z, vx, vy, vz))
+    return np.array(out).reshape(n_steps + 1, 6)
 
 
 def _rk4_numpy(states: np.ndarray, ballistic: np.ndarray, n_steps: int, h: float,
@@ -315,22 +318,19 @@ def propagate(states: np.ndarray, ballistic_m2_kg: np.ndarray | Sequence[float],
         nodes = _integrate_segment(s, b, n_steps, h, force, kernel)
         segments.append((t_start, h, nodes))
         s = kick(nodes[-1], t_end)
-    last_t0, last_h, last_nodes = segments[-1]
-    if not np.array_equal(s, last_nodes[-1]):  # impulse exactly at the end
-        last_nodes = last_nodes.copy()
-        last_nodes[-1] = s
-        segments[-1] = (last_t0, last_h, last_nodes)
+    final = s  # includes impulses at t = duration_s (nodes keep the pre-impulse state)
 
     if output_step_s is None:
         times = [t0 + h * np.arange(len(nodes) - 1) for t0, h, nodes in segments]
         times.append(np.array([float(duration_s)]))
-        parts = [nodes[:-1] for _, _, nodes in segments] + [segments[-1][2][-1:]]
+        parts = [nodes[:-1] for _, _, nodes in segments] + [final[None]]
         return Trajectory(np.concatenate(times), np.concatenate(parts), b)
 
     out_t = output_step_s * np.arange(int(math.floor(duration_s / output_step_s + 1e-9)) + 1)
     out_s = np.empty((out_t.size, n_sc, 6))
     starts = np.array([seg[0] for seg in segments])
-    which = np.clip(np.searchsorted(starts, out_t, side="right") - 1, 0, len(segments) - 1)
+    eps_t = 1e-9 * max(1.0, duration_s)  # a sample at an impulse time is post-impulse
+    which = np.clip(np.searchsorted(starts, out_t + eps_t, side="right") - 1, 0, len(segments) - 1)
     for k, (t0, h, nodes) in enumerate(segments):
         sel = np.flatnonzero(which == k)
         if sel.size == 0:
@@ -340,6 +340,7 @@ def propagate(states: np.ndarray, ballistic_m2_kg: np.ndarray | Sequence[float],
         node_t0 = t0 + h * idx
         acc = acceleration(nodes, b, force)
         out_s[sel] = _hermite_quintic(t, node_t0, h, nodes[idx], nodes[idx + 1], acc[idx], acc[idx + 1])
+    out_s[np.abs(out_t - duration_s) <= eps_t] = final
     return Trajectory(out_t, out_s, b)
 
 
