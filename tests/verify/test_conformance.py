@@ -25,3 +25,14 @@ def test_conformance_detects_a_divergent_encoding(visors_spec, monkeypatch):
     monkeypatch.setattr(encode.MemberEncoding, "step", sloppy)
     checked, mismatches = check_conformance(visors_spec, limit=1)
     assert mismatches
+
+
+@pytest.mark.slow
+def test_encoding_equals_runtime_for_the_2022_variant(repo):
+    """The variant adds auto-switch, flags and holding; the same check covers them."""
+    from visors_logic import load_spec
+
+    checked, mismatches = check_conformance(load_spec(repo / "spec" / "visors_conops2022"),
+                                            limit=5, stride=4)
+    assert checked > 50_000
+    assert not mismatches, "\n".join(str(m) for m in mismatches)

@@ -45,9 +45,19 @@ class ShutdownNotice:
     seq: int = 0
 
 
+@dataclass(frozen=True, slots=True)
+class RoleSwitchFlag:
+    """[CONOPS] broadcast by a member that promoted itself (auto-switch): an active receiver
+    with an older epoch demotes itself, so contact re-established never leaves two actives."""
+
+    sender: str
+    epoch: int
+    seq: int = 0
+
+
 # Every message carries the sender's sequence number (stamped by the Agent), so a receiver can
 # ignore a message the link delayed behind a newer one for telemetry purposes.
-Message = Union[StateOfHealth, RoleSwitchCommand, ShutdownNotice]
+Message = Union[StateOfHealth, RoleSwitchCommand, ShutdownNotice, RoleSwitchFlag]
 
 
 def carries_role(message: Message) -> bool:

@@ -39,6 +39,13 @@ class FaultResponder:
         self.subsystem_index = {s: i for i, s in enumerate(fr.l1.subsystems)}
         roles = spec.role_ids
         self._l3 = {role: self._l3_decision(fr.l3, role) for role in roles}
+        self._l3_override = None
+        if fr.l3.active_override is not None:
+            from ..spec import expr as E
+            self._l3_override = (E.compile_python(fr.l3.active_override), Decision(
+                "L3", mode_response=_L3_TO_MODE[fr.l3.override_response], priority=fr.l3.priority,
+                rule="l3.active_override",
+                reason=f"{fr.l3.status}: {fr.l3.override_response} (active, {fr.l3.active_override_text})"))
         self._l1 = [(r.status, self.subsystem_index[r.subsystem], r.action,
                      Decision("L1", subsystem_action=(r.subsystem, r.action), priority=fr.l1.priority,
                               rule=f"l1.{r.status}", reason=f"{r.status}: {r.action} {r.subsystem}"))
@@ -61,7 +68,10 @@ class FaultResponder:
             if row is None:
                 pattern = "".join("1" if b else "0" for b in bits)
                 table.append(Decision(None, reason=f"no L2 row matches {pattern}"))
-            elif "0" not in row.pattern:
+            elif all(bits):
+                # Every formation status working: no formation fault, nothing to respond to.
+                # (Decided on the input, not on the row: a row without any '0' in its pattern
+                # - e.g. a ground-edited "11-----" - still has its responses executed.)
                 table.append(NO_DECISION)
             else:
                 table.append(Decision(
@@ -78,11 +88,16 @@ class FaultResponder:
         return index
 
     def candidate(self, statuses: Mapping[str, bool], role: str,
-                  subsystem_on: Sequence[bool], power_cycles: Sequence[int]) -> Decision:
-        """The response before regime rules and gating: the first level that applies."""
+                  subsystem_on: Sequence[bool], power_cycles: Sequence[int],
+                  env: Mapping | None = None) -> Decision:
+        """The response before regime rules and gating: the first level that applies.
+        ``env`` (statuses plus the member's state names) is read only by an L3 override."""
         for level in self.order:
             if level == "L3":
                 if statuses[self.l3_status]:
+                    if (self._l3_override is not None and role == self.active_role
+                            and self._l3_override[0](env if env is not None else statuses)):
+                        return self._l3_override[1]
                     return self._l3[role]
             elif level == "L1":
                 limit = self.l1.power_cycle_limit
@@ -98,11 +113,11 @@ class FaultResponder:
 
     def decide(self, statuses: Mapping[str, bool], role: str, regime: str,
                subsystem_on: Sequence[bool], power_cycles: Sequence[int],
-               episode_priority: int) -> Decision:
+               episode_priority: int, env: Mapping | None = None) -> Decision:
         """One FR call. Returns the decision to execute (``level`` None if nothing is)."""
         if regime not in self.fault_response_regimes:
             return Decision(None, reason=f"no fault response in the {regime} regime")
-        decision = self.candidate(statuses, role, subsystem_on, power_cycles)
+        decision = self.candidate(statuses, role, subsystem_on, power_cycles, env)
         if decision.level is None or regime not in self.offnominal_regimes:
             return decision
         passes = (decision.priority >= episode_priority if self.gate_at_least

@@ -33,6 +33,8 @@ class AgentState:
     power_cycles: tuple[int, ...]
     subsystem_on: tuple[bool, ...]
     commissioned: bool = False
+    holding: bool = False         # a response waits for the end of the holding period
+    switch_pending: bool = False  # an auto-switch buffer is running
 
     def evolve(self, **changes) -> "AgentState":
         return replace(self, **changes)

@@ -18,7 +18,7 @@ from typing import Mapping
 
 from ..spec import expr as E
 from ..spec import ir
-from .messages import RoleSwitchCommand, ShutdownNotice, carries_role
+from .messages import RoleSwitchCommand, RoleSwitchFlag, ShutdownNotice, carries_role
 from .modes import ModeTable
 from .response import FaultResponder
 from .state import AgentState, Decision, StepInputs, StepOutputs
@@ -60,6 +60,11 @@ class Runtime:
         self.var_index = {v.id: i for i, v in enumerate(spec.variables)}
         self.maneuvering_modes = frozenset(m.id for m in spec.modes if m.maneuvers)
         self.autonomous_regimes = frozenset(r.id for r in spec.regimes if r.autonomous_transitions)
+        self.fr_regimes = frozenset(r.id for r in spec.regimes if r.fault_response)
+        fr = spec.fault_response
+        self.holding = fr.holding
+        self.auto_switch = fr.auto_switch
+        self.auto_guard = E.compile_python(fr.auto_switch.when) if fr.auto_switch else None
 
     # ---------------------------------------------------------------- states
     def initial_state(self) -> AgentState:
@@ -80,12 +85,13 @@ class Runtime:
         return state.evolve(
             app_running=True, mode=mode, role=spec.role_switch.role_on_boot,
             regime=spec.role_switch.regime_on_boot, variables=self.variables_initial,
-            episode_priority=-1, power_cycles=(0,) * len(self.subsystems))
+            episode_priority=-1, power_cycles=(0,) * len(self.subsystems), holding=False,
+            switch_pending=False)
 
     def stop(self, state: AgentState) -> AgentState:
         """The HSA stops: software that is not running holds no role, so it reads passive
         (non-maneuvering) until it boots with ``role_on_boot``."""
-        return state.evolve(app_running=False, role=self.passive)
+        return state.evolve(app_running=False, role=self.passive, holding=False, switch_pending=False)
 
     def maneuvering(self, state: AgentState) -> bool:
         """Whether this member may maneuver now (by its own software, in any regime)."""
@@ -114,14 +120,21 @@ class Runtime:
         for message in inputs.inbox:
             if carries_role(message):
                 state = self._receive_role(state, message, statuses, log)
-        if inputs.diagnosis_changed:
+            elif isinstance(message, RoleSwitchFlag):
+                state = self._receive_flag(state, message, log)
+        state, run_fr = self._holding(state, inputs, statuses, log)
+        if run_fr:
             decision = self.responder.decide(statuses, state.role, state.regime, state.subsystem_on,
-                                             state.power_cycles, state.episode_priority)
+                                             state.power_cycles, state.episode_priority,
+                                             self.guard_env(state, statuses))
             if decision.level is not None:
                 state, sent = self._execute(state, decision, statuses, sender, log)
                 messages.extend(sent)
             elif decision.gated:
                 log.append(f"FR {decision.reason}")
+        if self.auto_switch is not None:
+            state, sent = self._auto_switch(state, inputs, statuses, sender, log)
+            messages.extend(sent)
         for event in inputs.events:
             state = self._mode(state, event, "autonomous", statuses, log)
         return state, StepOutputs(tuple(messages), decision, tuple(log))
@@ -132,7 +145,7 @@ class Runtime:
         dying = dict(statuses)
         dying[APP_STATUS] = False
         d = self.responder.decide(dying, state.role, state.regime, state.subsystem_on,
-                                  state.power_cycles, state.episode_priority)
+                                  state.power_cycles, state.episode_priority, self.guard_env(state, dying))
         delegate = d.level is not None and d.role_response == "send_switch" and state.role == self.active
         epoch = state.epoch + 1 if delegate else state.epoch
         log.append(f"app stopping: shutdown notice (delegate={delegate}, epoch={epoch})")
@@ -217,6 +230,48 @@ class Runtime:
         log.append(f"role switch accepted (epoch {message.epoch}): {state.role} -> {self.active}")
         state = state.evolve(role=self.active, epoch=message.epoch)
         return self._regime(state, "fault_response", log)
+
+    def _receive_flag(self, state: AgentState, message, log) -> AgentState:
+        """A self-promoted member announces itself: an active with an older epoch steps down."""
+        if message.epoch <= state.epoch or state.regime not in self.autonomous_regimes:
+            return state
+        if state.role == self.active:
+            log.append(f"role switch flag from {message.sender} (epoch {message.epoch}): demoted")
+        return state.evolve(role=self.passive, epoch=message.epoch)
+
+    def _holding(self, state: AgentState, inputs: StepInputs, statuses, log):
+        """Whether FR runs this step; with a holding period a new diagnosis waits for its end."""
+        if self.holding is None:
+            return state, inputs.diagnosis_changed
+        if state.holding and self.holding.event in inputs.events:
+            log.append("holding period over: answering the current diagnosis")
+            return state.evolve(holding=False), True
+        if inputs.diagnosis_changed and not state.holding:
+            d = self.responder.decide(statuses, state.role, state.regime, state.subsystem_on,
+                                      state.power_cycles, state.episode_priority,
+                                      self.guard_env(state, statuses))
+            if d.level is not None:
+                log.append(f"holding period starts ({d.reason})")
+                return state.evolve(holding=True), False
+        return state, False
+
+    def _auto_switch(self, state: AgentState, inputs: StepInputs, statuses, sender, log):
+        """[CONOPS] chief auto-switch after a buffer, without the deputy's approval."""
+        a = self.auto_switch
+        eligible = state.role == a.role and state.regime in self.fr_regimes
+        cond = eligible and bool(self.auto_guard(self.guard_env(state, statuses)))
+        if not (state.switch_pending and cond and a.buffer_event in inputs.events):
+            if cond != state.switch_pending:
+                log.append("auto-switch buffer " + ("starts" if cond else "cancelled"))
+            return state.evolve(switch_pending=cond), []
+        state = state.evolve(role=self.active, epoch=state.epoch + 1, switch_pending=False)
+        log.append(f"auto-switch: promoted to {self.active} (epoch {state.epoch}), flag sent")
+        before = state.mode
+        state = self._mode(state, MODE_RESPONSE_TRIGGER["escape"], "autonomous", statuses, log)
+        if state.mode == before:
+            state = self._mode(state, MODE_RESPONSE_TRIGGER["switch_to_safe"], "autonomous", statuses, log)
+        state = self._regime(state, "fault_response", log)
+        return state, [RoleSwitchFlag(sender, state.epoch)]
 
     def _execute(self, state: AgentState, decision: Decision, statuses, sender, log):
         sent = []

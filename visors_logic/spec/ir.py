@@ -247,10 +247,40 @@ class L2Table:
 
 @dataclass(frozen=True)
 class L3:
+    """The escape rule. ``active_override`` (optional) gives an active member for which it holds
+    ``override_response`` instead of ``if_active`` (the 2022 ConOps: a deputy responsible for a
+    link loss stays in Safe)."""
+
     status: str
     if_active: str
     if_passive: str
     priority: int
+    loc: Location = _loc()
+    active_override: Optional[Expr] = None
+    active_override_text: str = ""
+    override_response: str = "switch_to_safe"
+
+
+@dataclass(frozen=True)
+class AutoSwitch:
+    """[CONOPS] chief auto-switch: a member in ``role`` for which ``when`` holds starts a buffer;
+    if ``when`` still holds at the ``buffer_event``, it promotes itself without the other's
+    approval, broadcasts a role-switch flag and takes the L3 escape. An active member that
+    receives a fresher flag demotes itself (no role duplication after contact returns)."""
+
+    role: str
+    when: Expr
+    when_text: str
+    buffer_event: str
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
+class Holding:
+    """[CONOPS] holding period: a new diagnosis is answered only at ``event`` (the end of the
+    holding period), on the diagnosis current then, to catch a second, unsynchronized fault."""
+
+    event: str
     loc: Location = _loc()
 
 
@@ -261,6 +291,8 @@ class FaultResponse:
     l1: L1
     l2: L2Table
     l3: L3
+    auto_switch: Optional[AutoSwitch] = None
+    holding: Optional[Holding] = None
 
 
 # ------------------------------------------------------------------ FMECA and assumptions

@@ -49,20 +49,24 @@ def _read_files(root: Path) -> dict[str, tuple[str, Node]]:
                   f"a spec needs the files of kind {', '.join(REQUIRED_KINDS)}")
         out.raise_if_any()
     docs: dict[str, tuple[str, Node]] = {}
+    unreadable: set[str] = set()  # stems of files already reported as unreadable
     for path in files:
         name = str(path)
         try:
             text = path.read_text(encoding="utf-8")
         except UnicodeDecodeError as exc:
             out.error(Location(name), f"file is not UTF-8 text ({exc.reason})", "save it as UTF-8")
+            unreadable.add(path.stem)
             continue
         try:
             data = load_yaml(text, name)
         except SpecError as exc:
             out.diagnostics.extend(exc.diagnostics)
+            unreadable.add(path.stem)
             continue
         kind = _file_kind(data, name, out)
         if kind is None:
+            unreadable.add(path.stem)
             continue
         if kind in docs:
             out.error(data.at("kind"), f"a second file of kind {kind!r} (first: {docs[kind][0]})",
@@ -75,7 +79,9 @@ def _read_files(root: Path) -> dict[str, tuple[str, Node]]:
         else:
             docs[kind] = (name, None)  # type: ignore[assignment]  # present but broken
     for kind in REQUIRED_KINDS:
-        if kind not in docs:
+        # <kind>.yaml exists but could not be read: that error is already reported, and
+        # "no file of kind ..., add <kind>.yaml" would tell the user to create a file they have.
+        if kind not in docs and kind not in unreadable:
             out.error(Location(str(root)), f"no file of kind {kind!r}",
                       f"add {kind}.yaml starting with 'kind: {kind}'")
     out.raise_if_any()
@@ -84,7 +90,7 @@ def _read_files(root: Path) -> dict[str, tuple[str, Node]]:
 
 def _file_kind(data: Any, name: str, out: Collector) -> str | None:
     if not isinstance(data, Node):
-        out.error(Location(name, 1, 1), "a spec file must be a YAML mapping",
+        out.error(getattr(data, "loc", Location(name, 1, 1)), "a spec file must be a YAML mapping",
                   "start the file with 'kind: <kind>' and key: value lines")
         return None
     kind = data.get("kind")
@@ -252,7 +258,8 @@ class _Builder:
         guard_symbols = self.guard_symbols(variables, role_ids, regime_ids, mode_ids, statuses)
         role_switch = self.role_switch(self.docs["roles"], role_ids, regime_ids, guard_symbols)
         modes, triggers, transitions = self.modes(modes_doc, variables, regime_ids, guard_symbols)
-        fault_response = self.fault_response(self.docs["fault_response"], status_ids, mode_ids)
+        fault_response = self.fault_response(self.docs["fault_response"], status_ids, mode_ids,
+                                             guard_symbols, modes_doc, role_ids)
         fmeca = self.fmeca(self.docs.get("fmeca"))
         assumptions = self.assumptions(self.docs.get("assumptions"))
         spacecraft = self.spacecraft(mission)
@@ -404,8 +411,10 @@ class _Builder:
                                   bool(m["maneuvers"]), m.loc) for m in doc["modes"])
         out_triggers = tuple(ir.Trigger(t["id"], t["source"], t.get("title", t["id"]), t.loc)
                              for t in doc["triggers"])
-        generated = tuple(ir.Trigger(t.trigger, "ground", f"Ground: set mode {t.target}", t.loc)
-                          for t in transitions if t.generated and t.source == out_modes[0].id)
+        # One generated trigger per target mode (every target, the first mode included: the
+        # ground may command any mode from any mode).
+        generated = tuple({t.trigger: ir.Trigger(t.trigger, "ground", f"Ground: set mode {t.target}", t.loc)
+                           for t in transitions if t.generated}.values())
         return out_modes, out_triggers + generated, tuple(transitions)
 
     def mode_transition(self, t: Node, modes, triggers, var_types, regime_ids, symbols):
@@ -474,8 +483,8 @@ class _Builder:
     def check_overlaps(self, transitions, symbols) -> None:
         for a, b, witness in find_overlaps(transitions, symbols):
             shown = ", ".join(f"{k}={v}" for k, v in witness.items()) or "always"
-            self.out.error(b.loc, f"transitions {a.id!r} and {b.id!r} from {a.source!r} on "
-                           f"{a.trigger!r} can both be enabled ({shown})",
+            self.out.error(b.loc, f"transitions {a.id!r} ({a.loc}) and {b.id!r} ({b.loc}) from "
+                           f"{a.source!r} on {a.trigger!r} can both be enabled ({shown})",
                            "make their guards exclusive, e.g. add 'and not (...)' to one")
 
     # -- fault detection
@@ -582,8 +591,24 @@ class _Builder:
         return tuple(ordered)
 
     # -- fault response
-    def fault_response(self, doc: Node, statuses: dict[str, ir.Status], mode_ids) -> ir.FaultResponse:
+    def fault_response(self, doc: Node, statuses: dict[str, ir.Status], mode_ids, symbols=None,
+                       modes_doc=None, role_ids=()) -> ir.FaultResponse:
         l3 = doc["l3"]
+        override = None
+        if "active_override" in l3:
+            override = self.expression(l3["active_override"], "when", symbols or {})
+        on_board = [t["id"] for t in (modes_doc or {}).get("triggers", ()) if t["source"] == "autonomous"]
+        auto_switch = holding = None
+        if "auto_switch" in doc:
+            a = doc["auto_switch"]
+            self.ref(a, "role", role_ids, "role")
+            self.ref(a, "buffer_event", on_board, "on-board trigger (declare it in modes.yaml triggers)")
+            when = self.expression(a, "when", symbols or {})
+            auto_switch = ir.AutoSwitch(a["role"], when or E.Const(False), a["when"], a["buffer_event"], a.loc)
+        if "holding" in doc:
+            h = doc["holding"]
+            self.ref(h, "event", on_board, "on-board trigger (declare it in modes.yaml triggers)")
+            holding = ir.Holding(h["event"], h.loc)
         if self.ref(l3, "status", statuses, "status") and statuses[l3["status"]].polarity != "fault":
             self.out.error(l3.at("status"), "the L3 status must be a fault status (true = risk)",
                            "use a status with polarity: fault")
@@ -628,7 +653,10 @@ class _Builder:
             tuple(doc["order"]), doc["offnominal_gate"],
             ir.L1(int(l1["power_cycle_limit"]), int(l1["priority"]), tuple(rules)),
             ir.L2Table(tuple(inputs), tuple(rows), table.loc),
-            ir.L3(l3["status"], l3["if_active"], l3["if_passive"], int(l3["priority"]), l3.loc))
+            ir.L3(l3["status"], l3["if_active"], l3["if_passive"], int(l3["priority"]), l3.loc,
+                  override, l3.get("active_override", {}).get("when", ""),
+                  l3.get("active_override", {}).get("response", "switch_to_safe")),
+            auto_switch, holding)
 
     # -- FMECA and assumptions
     def fmeca(self, doc: Node | None) -> tuple[ir.FmecaMatrix, ...]:

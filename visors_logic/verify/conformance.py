@@ -14,7 +14,7 @@ import itertools
 from dataclasses import dataclass
 from typing import Iterator
 
-from ..runtime.messages import RoleSwitchCommand
+from ..runtime.messages import RoleSwitchCommand, RoleSwitchFlag
 from ..runtime.state import AgentState, GroundCommand, StepInputs
 from ..runtime.step import APP_STATUS, Runtime
 from ..spec import ir
@@ -80,8 +80,11 @@ def _inputs(spec: ir.Spec, enc: MemberEncoding) -> Iterator[tuple[StepInputs, di
     yield both(StepInputs(healthy, bus_warning=True), warning=True)
     for epoch in (0, 1, 2, 6):
         msg = RoleSwitchCommand("remote", epoch)
-        yield both(StepInputs(healthy, inbox=(msg,)), inbox=[(True, epoch)])
-        yield both(StepInputs(healthy, inbox=(msg, msg)), inbox=[(True, epoch), (True, epoch)])
+        flag = RoleSwitchFlag("remote", epoch)
+        yield both(StepInputs(healthy, inbox=(msg,)), inbox=[(True, epoch, False)])
+        yield both(StepInputs(healthy, inbox=(msg, msg)), inbox=[(True, epoch, False), (True, epoch, False)])
+        yield both(StepInputs(healthy, inbox=(flag,)), inbox=[(True, epoch, True)])
+        yield both(StepInputs(healthy, inbox=(flag, msg)), inbox=[(True, epoch, True), (True, epoch, False)])
     for diag in _diagnoses(spec):
         yield both(StepInputs(diag, diagnosis_changed=True), statuses=diag, changed=True)
         if not diag[APP_STATUS]:
@@ -106,11 +109,15 @@ def _states(spec: ir.Spec, runtime: Runtime) -> Iterator[AgentState]:
                 on = tuple(((i + k) % 3 != 0) for i in range(len(subs)))
                 yield base.evolve(bus=bus, app_running=app, mode=mode, role=role, regime=regime,
                                   variables=tuple(values), epoch=1, episode_priority=prio,
-                                  power_cycles=cycles, subsystem_on=on, commissioned=bool(k % 2))
+                                  power_cycles=cycles, subsystem_on=on, commissioned=bool(k % 2),
+                                  holding=app and fr.holding is not None and k % 2 == 1,
+                                  switch_pending=app and fr.auto_switch is not None and k >= 1)
 
 
-def check_conformance(spec: ir.Spec, limit: int | None = None) -> tuple[int, list[Mismatch]]:
-    """Compare runtime and encoding; returns (cases checked, mismatches)."""
+def check_conformance(spec: ir.Spec, limit: int | None = None, stride: int = 1) -> tuple[int, list[Mismatch]]:
+    """Compare runtime and encoding; returns (cases checked, mismatches).
+
+    ``stride`` > 1 checks every stride-th control state only (a quicker, partial check)."""
     runtime = Runtime(spec)
     enc = MemberEncoding(spec, PyOps())
     inputs = list(_inputs(spec, enc))
@@ -119,7 +126,9 @@ def check_conformance(spec: ir.Spec, limit: int | None = None) -> tuple[int, lis
     down_inputs = [(si, mi) for si, mi in inputs if not mi["changed"] or mi is inputs[-1][1]]
     mismatches: list[Mismatch] = []
     count = 0
-    for state in _states(spec, runtime):
+    for n, state in enumerate(_states(spec, runtime)):
+        if n % stride:
+            continue
         s0 = enc.concrete_initial(state)
         for step_inputs, model_inputs in (inputs if state.app_running else down_inputs):
             count += 1
@@ -141,10 +150,12 @@ def _compare(enc, after: AgentState, out, m: dict, m_out: dict):
              ("subsystem_on", after.subsystem_on, tuple(m["on"])),
              ("commissioned", after.commissioned, m["commissioned"]),
              ("variables", after.variables, tuple(m["vars"][v] for v in enc.var_ids))]
-    sent = [msg.epoch for msg in out.messages if getattr(msg, "delegate", True)
-            and hasattr(msg, "epoch")]
-    valid, epoch = m_out["send"]
-    pairs.append(("role message sent", sent, [epoch] if valid else []))
+    sent = [(msg.epoch, isinstance(msg, RoleSwitchFlag)) for msg in out.messages
+            if getattr(msg, "delegate", True) and hasattr(msg, "epoch")]
+    valid, epoch, is_flag = m_out["send"]
+    pairs.append(("role message sent", sent, [(epoch, is_flag)] if valid else []))
+    pairs.append(("holding", after.holding, m["holding"]))
+    pairs.append(("switch_pending", after.switch_pending, m["pending"]))
     level = out.decision.level if out.decision is not None else None
     m_level = m_out["decision"]["level"] if m_out["fr_ran"] else "none"
     pairs.append(("decision level", level or "none", m_level))

@@ -72,7 +72,7 @@ class MemberEncoding:
     """The step of one member over ``ops``; all methods are pure functions of their arguments."""
 
     STATE_FIELDS = ("bus", "app", "mode", "role", "regime", "vars", "epoch", "prio",
-                    "cycles", "on", "commissioned", "cams")
+                    "cycles", "on", "commissioned", "cams", "holding", "pending")
 
     def __init__(self, spec: ir.Spec, ops):
         self.spec = spec
@@ -161,6 +161,7 @@ class MemberEncoding:
             "cycles": [ops.int(c) for c in runtime_state.power_cycles],
             "on": [ops.bool(o) for o in runtime_state.subsystem_on],
             "commissioned": ops.bool(runtime_state.commissioned), "cams": ops.int(0),
+            "holding": ops.bool(runtime_state.holding), "pending": ops.bool(runtime_state.switch_pending),
         }
 
     # ---------------------------------------------------------------- guards and machines
@@ -230,6 +231,7 @@ class MemberEncoding:
         out["vars"] = {v.id: self.value_c(v.id, v.initial) for v in spec.variables}
         out["prio"] = ops.int(-1)
         out["cycles"] = [ops.int(0) for _ in self.d.subsystems]
+        out["holding"], out["pending"] = ops.false, ops.false
         if rs.regime_on_boot in self.ground_regimes:
             out["cams"] = ops.int(0)
         return out
@@ -238,16 +240,18 @@ class MemberEncoding:
         out = dict(s)
         out["app"] = self.ops.false
         out["role"] = self.role_c(self.passive)
+        out["holding"], out["pending"] = self.ops.false, self.ops.false
         return out
 
     # ---------------------------------------------------------------- fault response
-    def decide(self, statuses, role, regime, on, cycles, prio) -> dict:
-        """FaultResponder.decide as terms: level, role/mode response, subsystem action, priority."""
+    def decide(self, statuses, role, regime, on, cycles, prio, env=None) -> dict:
+        """FaultResponder.decide as terms: level, role/mode response, subsystem action, priority.
+        ``env`` (statuses and state names) is read only by an L3 active override."""
         ops = self.ops
         none = self._none_decision()
         cand = none
         for level in reversed(self.fr.order):
-            dec, applies = self._level(level, statuses, role, on, cycles)
+            dec, applies = self._level(level, statuses, role, on, cycles, env)
             cand = self._ite_dec(applies, dec, cand)
         in_fr = self.is_one_of(regime, self.fr_regimes, self.regime_c)
         in_off = self.is_one_of(regime, self.offnominal_regimes, self.regime_c)
@@ -270,13 +274,17 @@ class MemberEncoding:
     def _ite_dec(self, c, a: dict, b: dict) -> dict:
         return {k: self.ops.ite(c, a[k], b[k]) for k in ("level", "role_resp", "mode_resp", "sub", "act", "prio")}
 
-    def _level(self, level: str, statuses, role, on, cycles):
+    def _level(self, level: str, statuses, role, on, cycles, env=None):
         ops = self.ops
         is_active = ops.eq(role, self.role_c(self.active))
         if level == "L3":
             l3 = self.fr.l3
+            active_resp = self.mresp(l3.if_active)
+            if l3.active_override is not None:
+                override = self.guard(l3.active_override, env if env is not None else statuses)
+                active_resp = ops.ite(override, self.mresp(l3.override_response), active_resp)
             dec = {"level": self.lvl("L3"), "role_resp": self.rresp("no_switch"),
-                   "mode_resp": ops.ite(is_active, self.mresp(l3.if_active), self.mresp(l3.if_passive)),
+                   "mode_resp": ops.ite(is_active, active_resp, self.mresp(l3.if_passive)),
                    "sub": self.sub_c(NONE), "act": self.act(NONE), "prio": ops.int(l3.priority)}
             return dec, statuses[l3.status]
         if level == "L1":
@@ -295,14 +303,15 @@ class MemberEncoding:
             return dec, applies
         dec = self._none_decision()
         for row in reversed(self.fr.l2.rows):
-            if "0" in row.pattern:
-                row_dec = {"level": self.lvl("L2"),
-                           "role_resp": ops.ite(is_active, self.rresp(row.if_active), self.rresp(row.if_passive)),
-                           "mode_resp": self.mresp(row.mode), "sub": self.sub_c(NONE),
-                           "act": self.act(NONE), "prio": ops.int(row.priority)}
-            else:
-                row_dec = self._none_decision()
+            row_dec = {"level": self.lvl("L2"),
+                       "role_resp": ops.ite(is_active, self.rresp(row.if_active), self.rresp(row.if_passive)),
+                       "mode_resp": self.mresp(row.mode), "sub": self.sub_c(NONE),
+                       "act": self.act(NONE), "prio": ops.int(row.priority)}
             dec = self._ite_dec(self.row_matches(row, statuses), row_dec, dec)
+        # Every formation status working: no formation fault, nothing to respond to (decided on
+        # the input, as FaultResponder does, whatever row matches it).
+        all_working = ops.and_(*[statuses[n] for n in self.fr.l2.inputs])
+        dec = self._ite_dec(all_working, self._none_decision(), dec)
         return dec, ops.ne(dec["level"], self.lvl(NONE))
 
     def row_matches(self, row: ir.L2Row, statuses):
@@ -325,7 +334,7 @@ class MemberEncoding:
         # 1. assert handler / bus warning
         dying = dict(statuses)
         dying[APP_STATUS] = ops.false
-        d0 = self.decide(dying, s["role"], s["regime"], s["on"], s["cycles"], s["prio"])
+        d0 = self.decide(dying, s["role"], s["regime"], s["on"], s["cycles"], s["prio"], self.env(s, dying))
         stopping = ops.and_(s["app"], ops.or_(inp["warning"], ops.not_(statuses[APP_STATUS])))
         delegate = ops.and_(ops.ne(d0["level"], self.lvl(NONE)),
                             ops.eq(d0["role_resp"], self.rresp("send_switch")), ops.eq(s["role"], active))
@@ -345,31 +354,73 @@ class MemberEncoding:
         # 3. ground command
         s = self._ground(s, inp, up, statuses)
 
-        # 4. received role messages, in slot order
-        for valid, epoch in inp["inbox"]:
+        # 4. received role messages, in slot order: handovers, and (2022) role-switch flags
+        for valid, epoch, is_flag in inp["inbox"]:
+            fresh = ops.gt(epoch, s["epoch"])
             allowed = self.guard(self.spec.role_switch.accept_when, self.env(s, statuses))
-            acc = ops.and_(up, valid, ops.gt(epoch, s["epoch"]), allowed)
+            acc = ops.and_(up, valid, ops.not_(is_flag), fresh, allowed)
             s = dict(s)
             s["role"] = ops.ite(acc, active, s["role"])
             s["epoch"] = ops.ite(acc, epoch, s["epoch"])
             s = self.regime_fire(s, "fault_response", acc)
+            flag = ops.and_(up, valid, is_flag, fresh, self.autonomous(s))
+            s = dict(s)
+            s["role"] = ops.ite(flag, self.role_c(self.passive), s["role"])
+            s["epoch"] = ops.ite(flag, epoch, s["epoch"])
 
-        # 5. fault response
-        fr_regime = s["regime"]
-        d = self.decide(statuses, s["role"], fr_regime, s["on"], s["cycles"], s["prio"])
+        # 5. fault response (after the holding period, when the spec has one)
         run = ops.and_(up, inp["changed"])
+        if self.fr.holding is not None:
+            hold_end = ops.and_(up, s["holding"], ops.eq(inp["event"], ops.enum(self.d.events, self.fr.holding.event)))
+            d_new = self.decide(statuses, s["role"], s["regime"], s["on"], s["cycles"], s["prio"], self.env(s, statuses))
+            start = ops.and_(run, ops.not_(s["holding"]), ops.not_(hold_end),
+                             ops.ne(d_new["level"], self.lvl(NONE)))
+            s = dict(s)
+            s["holding"] = ops.ite(hold_end, ops.false, ops.ite(start, ops.true, s["holding"]))
+            run = hold_end
+        fr_regime = s["regime"]
+        d = self.decide(statuses, s["role"], fr_regime, s["on"], s["cycles"], s["prio"], self.env(s, statuses))
         exe = ops.and_(run, ops.ne(d["level"], self.lvl(NONE)))
         s, sent, sent_epoch = self._execute(s, d, exe, statuses)
+
+        # 5b. (2022) chief auto-switch after its buffer
+        flag_sent, flag_epoch = ops.false, s["epoch"]
+        if self.fr.auto_switch is not None:
+            s, flag_sent, flag_epoch = self._auto_switch(s, inp, up, statuses)
 
         # 6. GNC event
         for ev in self.d.events[1:]:
             s, _ = self.fire(s, ev, "autonomous",
                              ops.and_(up, ops.eq(inp["event"], ops.enum(self.d.events, ev))), statuses)
 
-        send_valid = ops.or_(notice, sent)
-        send_epoch = ops.ite(notice, notice_epoch, sent_epoch)
-        return s, {"send": (send_valid, send_epoch), "decision": d, "fr_ran": run,
+        send_valid = ops.or_(notice, sent, flag_sent)
+        send_epoch = ops.ite(notice, notice_epoch, ops.ite(sent, sent_epoch, flag_epoch))
+        send_flag = ops.and_(flag_sent, ops.not_(notice), ops.not_(sent))
+        return s, {"send": (send_valid, send_epoch, send_flag), "decision": d, "fr_ran": run,
                    "executed": exe, "stopping": stopping, "fr_regime": fr_regime}
+
+    def _auto_switch(self, s: State, inp, up, statuses):
+        ops = self.ops
+        a = self.fr.auto_switch
+        eligible = ops.and_(up, ops.eq(s["role"], self.role_c(a.role)),
+                            self.is_one_of(s["regime"], self.fr_regimes, self.regime_c))
+        cond = ops.and_(eligible, self.guard(a.when, self.env(s, statuses)))
+        buffer = ops.eq(inp["event"], ops.enum(self.d.events, a.buffer_event))
+        go = ops.and_(s["pending"], cond, buffer)
+        s = dict(s)
+        s["pending"] = ops.ite(go, ops.false, cond)
+        s["role"] = ops.ite(go, self.role_c(self.active), s["role"])
+        s["epoch"] = ops.ite(go, ops.add(s["epoch"], ops.int(1)), s["epoch"])
+        epoch = s["epoch"]
+        before = s["mode"]
+        s, _ = self.fire(s, MODE_RESPONSE_TRIGGER["escape"], "autonomous", go, statuses)
+        refused = ops.and_(go, ops.eq(s["mode"], before))
+        s, _ = self.fire(s, MODE_RESPONSE_TRIGGER["switch_to_safe"], "autonomous", refused, statuses)
+        if "escape" in self.d.modes:
+            entered = ops.and_(go, ops.ne(before, self.mode_c("escape")), ops.eq(s["mode"], self.mode_c("escape")))
+            s["cams"] = ops.ite(entered, ops.add(s["cams"], ops.int(1)), s["cams"])
+        s = self.regime_fire(s, "fault_response", go)
+        return s, go, epoch
 
     def _bus(self, s: State, cond_of: Callable[[str], Any]) -> State:
         ops = self.ops

@@ -32,7 +32,7 @@ class Frame:
     """The symbolic state (and, for transitions, inputs) at one time step."""
 
     members: list[dict]
-    channels: list[list[tuple[Any, Any]]]  # channels[x] = slots of messages from x to 1-x
+    channels: list[list[tuple[Any, Any, Any]]]  # channels[x]: slots (valid, epoch, is_flag) from x to 1-x
     inputs: list[dict] = field(default_factory=list)
     link: list[dict] = field(default_factory=list)
 
@@ -66,8 +66,10 @@ class FormationModel:
                 "cycles": [z3.Int(f"{p}cycles_{s}@{i}") for s in d.subsystems],
                 "on": [z3.Bool(f"{p}on_{s}@{i}") for s in d.subsystems],
                 "commissioned": z3.Bool(f"{p}commissioned@{i}"), "cams": z3.Int(f"{p}cams@{i}"),
+                "holding": z3.Bool(f"{p}holding@{i}"), "pending": z3.Bool(f"{p}pending@{i}"),
             })
-        channels = [[(z3.Bool(f"ch{x}_{k}_valid@{i}"), z3.Int(f"ch{x}_{k}_epoch@{i}"))
+        channels = [[(z3.Bool(f"ch{x}_{k}_valid@{i}"), z3.Int(f"ch{x}_{k}_epoch@{i}"),
+                      z3.Bool(f"ch{x}_{k}_flag@{i}"))
                      for k in range(self.bound)] for x in MEMBERS]
         return Frame(members, channels)
 
@@ -100,8 +102,9 @@ class FormationModel:
         ops = self.ops
         start = self.enc.concrete_initial(self.runtime.initial_state())
         parts = [self.equal(m, start) for m in f.members]
-        parts += [z3.Not(valid) for ch in f.channels for valid, _ in ch]
-        parts += [epoch == 0 for ch in f.channels for _, epoch in ch]
+        parts += [z3.Not(valid) for ch in f.channels for valid, _, _ in ch]
+        parts += [epoch == 0 for ch in f.channels for _, epoch, _ in ch]
+        parts += [z3.Not(flag) for ch in f.channels for _, _, flag in ch]
         return ops.and_(*parts)
 
     def equal(self, a: dict, b: dict):
@@ -121,22 +124,23 @@ class FormationModel:
         parts, outs = [], []
         for x in MEMBERS:
             y = 1 - x
-            inbox = [(ops.and_(valid, deliver), epoch)
-                     for (valid, epoch), deliver in zip(f.channels[y], f.link[y]["deliver"])]
+            inbox = [(ops.and_(valid, deliver), epoch, flag)
+                     for (valid, epoch, flag), deliver in zip(f.channels[y], f.link[y]["deliver"])]
             inp = dict(f.inputs[x])
             inp["inbox"] = inbox
             nxt, out = self.enc.step(f.members[x], inp)
             outs.append(out)
             parts.append(self.equal(g.members[x], nxt))
         for x in MEMBERS:
-            send_valid, send_epoch = outs[x]["send"]
+            send_valid, send_epoch, send_flag = outs[x]["send"]
             link = f.link[x]
             parts.append(z3.And(link["slot"] >= 0, link["slot"] < self.bound))
-            for k, ((valid, epoch), (valid2, epoch2)) in enumerate(zip(f.channels[x], g.channels[x])):
+            for k, ((valid, epoch, flag), (valid2, epoch2, flag2)) in enumerate(zip(f.channels[x], g.channels[x])):
                 kept = ops.and_(valid, link["stay"][k])
                 placed = ops.and_(send_valid, link["slot"] == k, ops.not_(kept))
                 parts.append(valid2 == ops.or_(kept, placed))
                 parts.append(epoch2 == ops.ite(placed, send_epoch, epoch))
+                parts.append(flag2 == ops.ite(placed, send_flag, flag))
         return ops.and_(*parts), outs
 
     # ---------------------------------------------------------------- environment assumptions
@@ -161,7 +165,7 @@ class FormationModel:
         parts = []
         for x in MEMBERS:
             receiver = f.members[1 - x]
-            for valid, epoch in f.channels[x]:
+            for valid, epoch, _ in f.channels[x]:
                 parts.append(z3.Implies(valid, epoch <= receiver["epoch"]))
         return z3.And(*parts)
 
@@ -178,7 +182,7 @@ def _role_epoch_fresh(model: FormationModel, f: Frame):
     for x in MEMBERS:
         e = f.inputs[x]["ground_epoch"]
         fresh = [e > m["epoch"] for m in f.members]
-        fresh += [z3.Implies(valid, e > epoch) for ch in f.channels for valid, epoch in ch]
+        fresh += [z3.Implies(valid, e > epoch) for ch in f.channels for valid, epoch, _ in ch]
         parts.append(z3.Implies(model.ground_is(f, x, "role__"), z3.And(*fresh)))
     return z3.And(*parts)
 

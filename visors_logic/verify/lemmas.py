@@ -20,7 +20,7 @@ Pred = Callable[[FormationModel, Frame], Any]
 def _fresh(model: FormationModel, f: Frame, x: int):
     """Some role message from x is in flight that its receiver would accept (epoch-wise)."""
     receiver = f.members[1 - x]
-    return z3.Or(*[z3.And(valid, epoch > receiver["epoch"]) for valid, epoch in f.channels[x]])
+    return z3.Or(*[z3.And(valid, epoch > receiver["epoch"]) for valid, epoch, _ in f.channels[x]])
 
 
 def _outside(model: FormationModel, f: Frame):
@@ -62,12 +62,12 @@ def candidates(model: FormationModel) -> dict[str, Pred]:
                 lambda M, f, m=m, i=i: z3.And(m(f)["cycles"][i] >= 0, m(f)["cycles"][i] <= fr.l1.power_cycle_limit))
         # Messages from x carry epochs x has used; a fresh one means x has demoted itself.
         out[f"ch{x}.epochs_not_above_sender"] = lambda M, f, x=x: z3.And(
-            *[z3.Implies(valid, epoch <= f.members[x]["epoch"]) for valid, epoch in f.channels[x]])
+            *[z3.Implies(valid, epoch <= f.members[x]["epoch"]) for valid, epoch, _ in f.channels[x]])
         # While a member is outside the ground regime, no ground role assignment has happened
         # since autonomy began (both assumptions), so a fresh message is a demotion's handover.
         out[f"ch{x}.fresh_epoch_is_sender_epoch"] = lambda M, f, x=x: z3.Implies(_outside(M, f), z3.And(*[
             z3.Implies(z3.And(valid, epoch > f.members[1 - x]["epoch"]), epoch == f.members[x]["epoch"])
-            for valid, epoch in f.channels[x]]))
+            for valid, epoch, _ in f.channels[x]]))
         out[f"ch{x}.fresh_means_sender_passive"] = lambda M, f, x=x: z3.Implies(
             z3.And(_outside(M, f), _fresh(M, f, x)), f.members[x]["role"] != active)
     out["formation.one_token_outside_ground"] = lambda M, f: z3.Implies(_outside(M, f), _tokens(M, f) <= 1)

@@ -49,8 +49,9 @@ def decode(fm: FormationModel, trace, names: tuple[str, str] | None = None) -> d
                 "power_cycles": [_val(model, c) for c in m["cycles"]],
             })
         for x in MEMBERS:
-            slots = [{"slot": k, "epoch": _val(model, epoch)}
-                     for k, (valid, epoch) in enumerate(f.channels[x]) if _val(model, valid)]
+            slots = [{"slot": k, "epoch": _val(model, epoch),
+                      "kind": "flag" if _val(model, flag) else "handover"}
+                     for k, (valid, epoch, flag) in enumerate(f.channels[x]) if _val(model, valid)]
             row["links"].append({"from": names[x], "to": names[1 - x], "in_flight": slots})
         if f.inputs and i < trace.length - 1:
             row["inputs"] = []
@@ -64,7 +65,7 @@ def decode(fm: FormationModel, trace, names: tuple[str, str] | None = None) -> d
                     "bus_event": _none(_val(model, inp["bus_event"])),
                     "bus_warning": _val(model, inp["warning"]),
                     "diagnosis_changed": _val(model, inp["changed"]), "unhealthy": faults,
-                    "delivered": [k for k, (valid, _) in enumerate(trace.frames[i].channels[1 - x])
+                    "delivered": [k for k, (valid, _, _) in enumerate(trace.frames[i].channels[1 - x])
                                   if _val(model, valid) and _val(model, f.link[1 - x]["deliver"][k])],
                 }
                 if ground and ground.startswith("role__"):
@@ -89,7 +90,8 @@ def table(cex: dict) -> str:
             inp = inputs.get(m["id"])
             rows.append((str(st["step"]), m["id"], m["bus"], "up" if m["app_running"] else "down",
                          m["mode"], m["role"], m["regime"], str(m["epoch"]),
-                         ",".join(f"e{s['epoch']}" for s in link["in_flight"]) or "-",
+                         ",".join(("flag" if s["kind"] == "flag" else "") + f"e{s['epoch']}"
+                                  for s in link["in_flight"]) or "-",
                          _inputs_text(inp) if inp else ""))
     widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows]
