@@ -19,7 +19,7 @@ def test_conformance_detects_a_divergent_encoding(visors_spec, monkeypatch):
 
     def sloppy(self, s, inp):
         inp = dict(inp)
-        inp["inbox"] = [(v, self.ops.add(s["epoch"], self.ops.int(1))) for v, _ in inp["inbox"]]
+        inp["inbox"] = [(v, self.ops.add(s["epoch"], self.ops.int(1)), flag) for v, _, flag in inp["inbox"]]
         return original(self, s, inp)
 
     monkeypatch.setattr(encode.MemberEncoding, "step", sloppy)

@@ -44,6 +44,11 @@ def _never_both_maneuvering(M: FormationModel, f: Frame):
     return z3.Implies(M.any_autonomous(f), z3.Not(both))
 
 
+def _never_both_maneuvering_both_autonomous(M: FormationModel, f: Frame):
+    both = z3.And(*[M.enc.maneuvering(m) for m in f.members])
+    return z3.Implies(z3.And(*[M.enc.autonomous(m) for m in f.members]), z3.Not(both))
+
+
 def _offnominal_roles(M: FormationModel, f: Frame):
     off = [r for r in M.enc.offnominal_regimes]
     return z3.Implies(z3.Or(*[M.in_regimes(m, off) for m in f.members]), z3.Not(M.both_active(f)))
@@ -162,6 +167,11 @@ PROPERTIES: tuple[Property, ...] = (
              "while either member is in an autonomous regime, not both members maneuver",
              "[FM] 'the relative orbit is not designed for both spacecraft to maneuver at the same time'",
              invariant=_never_both_maneuvering),
+    Property("formation.never_both_maneuvering_both_autonomous", "invariant",
+             "while both members are in autonomous regimes, not both maneuver (weaker; isolates "
+             "autonomous causes from ground-regime asymmetry)",
+             "[CONOPS] COLA requirement 2: 'Only one spacecraft (the deputy) shall be allowed to perform maneuvers'",
+             invariant=_never_both_maneuvering_both_autonomous),
     Property("regimes.offnominal_roles", "invariant",
              "while either member is off-nominal the roles are passive-passive, active-passive or passive-active",
              "[FM] Operating Regimes", invariant=_offnominal_roles),
