@@ -60,7 +60,10 @@ class Agent:
         if out.messages:
             out = StepOutputs(tuple(self._stamp(m) for m in out.messages), out.decision, out.log)
         if self.state.app_running and not was_running:
+            # A booting app starts with an empty (nominal) telemetry database and FD history:
+            # they are the app's volatile memory. The spacecraft refills it from its next tick.
             self.fd.reset()
+            self.db.values = dict(self.db.nominal)
             self.db.last_remote_time = t
             self.statuses = dict(self.fd.healthy)
         if self.state.app_running and self._isl_on():

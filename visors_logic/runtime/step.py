@@ -180,10 +180,16 @@ class Runtime:
         if kind == "regime":
             return self._regime(state, command.name, log)
         if kind == "role":
+            if command.name not in self.spec.role:
+                raise ValueError(f"ground role command names unknown role {command.name!r}; "
+                                 f"the spec has {', '.join(self.spec.role_ids)}")
             epoch = max(state.epoch, command.epoch)
             log.append(f"ground: role {command.name} (epoch {epoch})")
             return state.evolve(role=command.name, epoch=epoch)
         if kind == "power_on":
+            if command.name not in self.subsystems:
+                raise ValueError(f"ground power_on names unknown subsystem {command.name!r}; "
+                                 f"the spec has {', '.join(self.subsystems)}")
             on = list(state.subsystem_on)
             on[self.subsystems.index(command.name)] = True
             log.append(f"ground: power on {command.name}")

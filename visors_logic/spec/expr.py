@@ -135,6 +135,11 @@ _TOKEN = re.compile(r"""
 
 _KEYWORDS = {"and", "or", "not", "true", "false"}
 
+# Deepest nesting of parentheses, 'not' and unary '-' an expression may use. The parser and the
+# interpreters recurse over the tree, so without a bound a pathological guard would crash the
+# loader with RecursionError instead of a located error.
+MAX_DEPTH = 64
+
 
 def _tokenize(text: str) -> list[tuple[str, str, int]]:
     tokens = []
@@ -161,6 +166,13 @@ class _Parser:
     def __init__(self, text: str):
         self.tokens = _tokenize(text)
         self.i = 0
+        self.depth = 0
+
+    def nest(self, pos: int) -> None:
+        self.depth += 1
+        if self.depth > MAX_DEPTH:
+            raise ExprError(f"expression nested more than {MAX_DEPTH} levels deep", pos,
+                            "simplify the expression")
 
     def peek(self) -> tuple[str, str, int]:
         return self.tokens[self.i]
@@ -205,7 +217,10 @@ class _Parser:
     def parse_not(self) -> Expr:
         if self.peek()[0] == "not":
             pos = self.take()[2]
-            return Not(self.parse_not(), pos)
+            self.nest(pos)
+            node = Not(self.parse_not(), pos)
+            self.depth -= 1
+            return node
         return self.parse_cmp()
 
     def parse_cmp(self) -> Expr:
@@ -238,7 +253,10 @@ class _Parser:
     def parse_unary(self) -> Expr:
         if self.peek()[:2] == ("op", "-"):
             pos = self.take()[2]
-            return Neg(self.parse_unary(), pos)
+            self.nest(pos)
+            node = Neg(self.parse_unary(), pos)
+            self.depth -= 1
+            return node
         return self.parse_atom()
 
     def parse_atom(self) -> Expr:
@@ -253,8 +271,10 @@ class _Parser:
         if kind == "name":
             return Var(value, pos)
         if kind == "op" and value == "(":
+            self.nest(pos)
             node = self.parse_or()
             self.expect_op(")")
+            self.depth -= 1
             return node
         found = value or "end of expression"
         raise ExprError(f"expected a value but found {found!r}", pos,

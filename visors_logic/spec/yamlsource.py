@@ -113,7 +113,15 @@ def load_yaml(text: str, file: str) -> Any:
     """Parse one YAML document; raise :class:`SpecError` located at the syntax problem."""
 
     loader_cls = type("_Loader", (_LocatingLoader,), {"spec_file": file})
-    loader = loader_cls(text)
+    try:
+        # The reader checks for unprintable characters while the loader is constructed.
+        loader = loader_cls(text)
+    except yaml.reader.ReaderError as exc:
+        before = text[:exc.position]
+        loc = Location(file, before.count("\n") + 1, len(before) - (before.rfind("\n") + 1) + 1)
+        char = f" (character #x{exc.character:04x})" if isinstance(exc.character, int) else ""
+        raise SpecError([Diagnostic(loc, f"invalid YAML: {exc.reason}{char}",
+                                    "remove the control character: specs are plain UTF-8 text")]) from None
     try:
         return loader.get_single_data()
     except yaml.MarkedYAMLError as exc:
@@ -132,7 +140,7 @@ def load_yaml(text: str, file: str) -> Any:
 def _yaml_hint(problem: str) -> str:
     if "duplicate key" in problem:
         return "remove or rename one of the two keys"
-    if "tab" in problem:
+    if "'\\t'" in problem:
         return "indent with spaces, not tabs"
     if "mapping values are not allowed" in problem:
         return "quote a value that contains ': ', or fix the indentation"
