@@ -80,6 +80,7 @@ class Prover:
         self.model = FormationModel(spec, bound=self.opt.bound)
         self.candidates = lemmas.candidates(self.model)
         self._houdini: dict[tuple[str, ...], engine.HoudiniResult] = {}
+        self._witnesses: dict[str, list[engine.Trace]] = {}  # dropped assumption -> traces found
 
     # ---------------------------------------------------------------- the run
     def run(self, props: list[Property]) -> list[Result]:
@@ -189,9 +190,13 @@ class Prover:
                 checks.append({"dropped": a, "result": "still proved"})
                 continue
             needed.append(a)
-            bad = (lambda u, i: z3.Not(p.invariant(self.model, u.frame(i)))) if p.kind == "invariant" \
-                else self._step_bad(p)
-            tr = engine.bmc(self.model, bad, self.opt.bmc_depth, rest, self.opt.timeout_ms)
+            tr = self._reuse_witness(a, p)
+            if tr is None:
+                bad = (lambda u, i: z3.Not(p.invariant(self.model, u.frame(i)))) if p.kind == "invariant" \
+                    else self._step_bad(p)
+                tr = engine.bmc(self.model, bad, self.opt.bmc_depth, rest, self.opt.timeout_ms)
+                if tr is not None and p.kind == "invariant":
+                    self._witnesses.setdefault(a, []).append(tr)
             if tr is None:
                 checks.append({"dropped": a, "result": "not proved",
                                "counterexample": None,
@@ -204,6 +209,17 @@ class Prover:
         result.assumptions = needed
         result.assumption_checks = checks
         return result
+
+
+    def _reuse_witness(self, dropped: str, p: Property) -> Optional[engine.Trace]:
+        """A counterexample already found without ``dropped`` that also violates ``p``."""
+        if p.kind != "invariant":
+            return None
+        for tr in self._witnesses.get(dropped, ()):
+            for i in range(tr.length):
+                if z3.is_false(tr.model.eval(p.invariant(self.model, tr.frames[i]), model_completion=True)):
+                    return engine.Trace(tr.model, tr.frames, i + 1, i)
+        return None
 
 
 def prove(spec: ir.Spec, only: list[str] | None = None, options: Options | None = None,
