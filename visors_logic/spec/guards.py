@@ -53,11 +53,16 @@ def find_overlaps(transitions: Iterable[ir.ModeTransition], symbols: Mapping[str
                 yield a, b, witness
 
 
-def guard_symbols(spec: ir.Spec) -> dict[str, E.Type]:
-    """Names a mode guard or the role-switch acceptance rule may read."""
-    symbols: dict[str, E.Type] = {v.id: v.type for v in spec.variables}
-    symbols.update(role=E.enum(*spec.role_ids), regime=E.enum(*spec.regime_ids),
-                   mode=E.enum(*spec.mode_ids))
-    for s in spec.statuses:
-        symbols.setdefault(s.id, E.BOOL)
+def symbols_for(variables, role_ids, regime_ids, mode_ids, status_ids) -> dict[str, E.Type]:
+    """Names a mode guard, the role-switch acceptance rule or an L3/auto-switch condition may
+    read: the mode variables, ``role``, ``regime``, ``mode`` and every status (boolean)."""
+    symbols: dict[str, E.Type] = {v.id: v.type for v in variables}
+    symbols.update(role=E.enum(*role_ids), regime=E.enum(*regime_ids), mode=E.enum(*mode_ids))
+    for s in status_ids:
+        symbols.setdefault(s, E.BOOL)
     return symbols
+
+
+def guard_symbols(spec: ir.Spec) -> dict[str, E.Type]:
+    return symbols_for(spec.variables, spec.role_ids, spec.regime_ids, spec.mode_ids,
+                       [s.id for s in spec.statuses])

@@ -21,7 +21,7 @@ import jsonschema
 from . import expr as E
 from . import ir
 from .errors import Collector, Diagnostic, Location, SpecError
-from .guards import find_overlaps
+from .guards import find_overlaps, symbols_for
 from .schema import OPTIONAL_KINDS, REQUIRED_KINDS, SCHEMAS
 from .yamlsource import Node, Seq, load_yaml
 
@@ -255,7 +255,7 @@ class _Builder:
         channels, statuses, monitors = self.monitors(self.docs["monitors"])
         status_ids = {s.id: s for s in statuses}
         variables = self.variables(modes_doc)
-        guard_symbols = self.guard_symbols(variables, role_ids, regime_ids, mode_ids, statuses)
+        guard_symbols = symbols_for(variables, role_ids, regime_ids, mode_ids, [s.id for s in statuses])
         role_switch = self.role_switch(self.docs["roles"], role_ids, regime_ids, guard_symbols)
         modes, triggers, transitions = self.modes(modes_doc, variables, regime_ids, guard_symbols)
         fault_response = self.fault_response(self.docs["fault_response"], status_ids, mode_ids,
@@ -286,6 +286,7 @@ class _Builder:
         self.ref(doc, "initial", states, "bus state")
         self.ref(doc, "hosts_software", states, "bus state")
         self.unique(doc["transitions"], "bus transition")
+        self.one_edge_per_trigger(doc["transitions"], "bus transitions")
         transitions = []
         for t in doc["transitions"]:
             self.ref(t, "from", states, "bus state")
@@ -295,6 +296,18 @@ class _Builder:
                                                 tuple(float(w) for w in t.get("warning_s", ())), t.loc))
         return ir.Bus(tuple(ir.BusState(s["id"], s.get("title", s["id"]), s.loc) for s in doc["states"]),
                       doc["initial"], doc["hosts_software"], tuple(transitions))
+
+    def one_edge_per_trigger(self, transitions: Seq, what: str) -> None:
+        """A (source, trigger) pair may have one edge only: bus and regime edges carry no guards."""
+        seen: dict[tuple[str, str], Node] = {}
+        for t in transitions:
+            key = (t["from"], t["trigger"])
+            if key in seen:
+                self.out.error(t.at("trigger"), f"{what} {t['id']!r} and {seen[key]['id']!r} both leave "
+                               f"{key[0]!r} on {key[1]!r} (line {seen[key].loc.line})",
+                               "give each trigger one target from a state")
+            else:
+                seen[key] = t
 
     def command_naming(self, t: Node) -> None:
         """Command triggers are named cmd_*, on-board ones are not: a reader sees who acts."""
@@ -349,6 +362,7 @@ class _Builder:
                                  bool(r["autonomous_transitions"]), bool(r["fault_response"]),
                                  tuple(r.get("reset_on_entry", ())), r.loc))
         self.unique(doc["transitions"], "regime transition")
+        self.one_edge_per_trigger(doc["transitions"], "regime transitions")
         transitions = []
         for t in doc["transitions"]:
             self.ref(t, "from", regimes, "regime")
@@ -379,13 +393,6 @@ class _Builder:
                                "give an initial value of the variable's type")
             out.append(ir.Variable(v["id"], t, v["initial"], v.loc))
         return tuple(out)
-
-    def guard_symbols(self, variables, role_ids, regime_ids, mode_ids, statuses) -> dict[str, E.Type]:
-        symbols: dict[str, E.Type] = {v.id: v.type for v in variables}
-        symbols.update(role=E.enum(*role_ids), regime=E.enum(*regime_ids), mode=E.enum(*mode_ids))
-        for s in statuses:
-            symbols.setdefault(s.id, E.BOOL)
-        return symbols
 
     def modes(self, doc: Node, variables, regime_ids, symbols):
         modes = self.unique(doc["modes"], "mode")
