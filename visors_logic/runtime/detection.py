@@ -11,12 +11,24 @@ only if it differs from the previous one it handed over.
 """
 from __future__ import annotations
 
-from typing import Any, Mapping
+import operator
+from typing import Any, Callable, Mapping
 
 from ..spec import expr as E
 from ..spec import ir
 
 _EPS = 1e-9
+_OPS = {"==": operator.eq, "!=": operator.ne, "<": operator.lt, "<=": operator.le,
+        ">": operator.gt, ">=": operator.ge}
+
+
+def _compile(c: ir.Condition) -> Callable[[Mapping[str, Any]], Any]:
+    """A Table 3 row (channel, comparison, value) becomes one comparison; other conditions go
+    through the general expression compiler. Both mean the same as ``c.expr``."""
+    if c.channel:
+        op, channel, value = _OPS[c.compare], c.channel, c.value
+        return lambda env: op(env[channel], value)
+    return E.compile_python(c.expr)
 
 
 class FaultDetector:
@@ -28,7 +40,7 @@ class FaultDetector:
         self._monitors = []
         for m in spec.monitors:
             status = spec.status[m.status]
-            conds = tuple((E.compile_python(c.expr), c.persistence_s) for c in m.conditions)
+            conds = tuple((_compile(c), c.persistence_s) for c in m.conditions)
             self._monitors.append((m.status, status.polarity == "working", m.combine == "and", conds))
         self.healthy = {s.id: s.polarity == "working" for s in spec.statuses}
         self.reset()
@@ -44,15 +56,17 @@ class FaultDetector:
         statuses: dict[str, bool] = {}
         period = self.period
         for (status, working, all_of, conds), runs in zip(self._monitors, self._runs):
-            fired = []
-            for i, (fn, persistence) in enumerate(conds):
+            fault = all_of
+            i = 0
+            for fn, persistence in conds:
                 if fn(env):
                     runs[i] += 1
-                    fired.append((runs[i] - 1) * period + _EPS >= persistence)
+                    held = (runs[i] - 1) * period + _EPS >= persistence
                 else:
                     runs[i] = 0
-                    fired.append(False)
-            fault = all(fired) if all_of else any(fired)
+                    held = False
+                fault = (fault and held) if all_of else (fault or held)
+                i += 1
             value = (not fault) if working else fault
             statuses[status] = value
             env[status] = value
