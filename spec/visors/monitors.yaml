@@ -5,6 +5,10 @@
 # continuously for at least its persistence duration diagnoses its status; the conditions of one
 # status combine by OR/AND. FD hands a diagnosis to FR only when it differs from the previous one.
 #
+# DECISION (persistence): "if it evaluates to true for longer than the persistence duration"
+# is read on the 1 Hz samples as "true on every sample spanning at least the duration": a
+# condition first true at t0 counts from the sample at t0 + persistence (60 s later for 1 min).
+#
 # Where the papers give a threshold it is used exactly (Table 3 rows are marked "[FM] Table 3").
 # Every other threshold is an ASSUMPTION, marked so: the papers name the status but not its
 # monitor ("sample entries"); the values are placeholders chosen to be plausible for the

@@ -81,6 +81,11 @@ transitions:
     trigger: cmd_formation_acquired
     kind: command
     cite: "[CONOPS] 'each spacecraft is commanded to perform its initial formation acquisition and move into Standby mode'"
+  # DECISION: Standby -> Transfer is command-only. [FM] says the autonomous nominal regime
+  # transitions "Standby to Transfer to Science and back out"; [CONOPS] is specific: "Once a
+  # ground command to initiate a science campaign is received, the formation enters Transfer
+  # mode. From this point on, maneuvering and data collection proceed autonomously". Where the
+  # two differ the more specific text wins; every later step of the campaign is autonomous.
   - id: start_campaign
     from: standby
     to: transfer
