@@ -79,6 +79,8 @@ def _parser() -> argparse.ArgumentParser:
 
     from .verify.command import register as register_prove
     register_prove(sub)
+    from .codegen.command import register as register_generate
+    register_generate(sub)
 
     schema = sub.add_parser("schema", help="write the JSON Schemas of the spec files")
     schema.add_argument("--out", type=Path, default=Path("spec/schema"))
