@@ -14,34 +14,8 @@ from typing import Any, Sequence
 import z3
 
 
-class PyOps:
-    """Concrete semantics: booleans, ints and enum values as Python strings."""
-
-    symbolic = False
-    true, false = True, False
-
-    def bool(self, v: bool):
-        return bool(v)
-
-    def int(self, v: int):
-        return int(v)
-
-    def enum(self, domain: Sequence[str], value: str):
-        if value not in domain:
-            raise ValueError(f"{value!r} not in {tuple(domain)}")
-        return value
-
-    def ite(self, c, a, b):
-        return a if c else b
-
-    def and_(self, *xs):
-        return all(xs)
-
-    def or_(self, *xs):
-        return any(xs)
-
-    def not_(self, x):
-        return not x
+class _Operators:
+    """Comparisons and arithmetic: Python's operators mean the same on values and Z3 terms."""
 
     def eq(self, a, b):
         return a == b
@@ -70,6 +44,37 @@ class PyOps:
     def mul(self, a, b):
         return a * b
 
+
+class PyOps(_Operators):
+    """Concrete semantics: booleans, ints and enum values as Python strings."""
+
+    symbolic = False
+    true, false = True, False
+
+    def bool(self, v: bool):
+        return bool(v)
+
+    def int(self, v: int):
+        return int(v)
+
+    def enum(self, domain: Sequence[str], value: str):
+        if value not in domain:
+            raise ValueError(f"{value!r} not in {tuple(domain)}")
+        return value
+
+    def ite(self, c, a, b):
+        return a if c else b
+
+    def and_(self, *xs):
+        return all(xs)
+
+    def or_(self, *xs):
+        return any(xs)
+
+    def not_(self, x):
+        return not x
+
+
     def div(self, a, b):
         return a / b if b != 0 else 0.0
 
@@ -88,7 +93,7 @@ class PyOps:
 _SORTS: dict[tuple[int, tuple[str, ...]], tuple[z3.SortRef, dict[str, Any]]] = {}
 
 
-class Z3Ops:
+class Z3Ops(_Operators):
     """Symbolic semantics: Z3 Bool/Int/Real terms; each enum domain is one Z3 EnumSort."""
 
     symbolic = True
@@ -160,32 +165,6 @@ class Z3Ops:
     def not_(self, x):
         return z3.Not(x)
 
-    def eq(self, a, b):
-        return a == b
-
-    def ne(self, a, b):
-        return a != b
-
-    def lt(self, a, b):
-        return a < b
-
-    def le(self, a, b):
-        return a <= b
-
-    def gt(self, a, b):
-        return a > b
-
-    def ge(self, a, b):
-        return a >= b
-
-    def add(self, a, b):
-        return a + b
-
-    def sub(self, a, b):
-        return a - b
-
-    def mul(self, a, b):
-        return a * b
 
     def div(self, a, b):
         # Total division, as the Python interpreter of the expression language defines it.
