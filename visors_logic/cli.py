@@ -79,6 +79,8 @@ def _parser() -> argparse.ArgumentParser:
 
     from .verify.command import register as register_prove
     register_prove(sub)
+    from .sim.command import register as register_sim
+    register_sim(sub)
     from .codegen.command import register as register_generate
     register_generate(sub)
 

@@ -1,0 +1,98 @@
+"""``visors-logic sim SCENARIO... [--spec DIR] [--plot DIR] [--json] [--out FILE]``.
+
+Runs each scenario (or replays a prove counterexample), prints one pass/fail line per
+expectation, saves results (JSON + .npz arrays) and optional PNG plots. Exit 0 when every
+expectation passes, 1 when some fail, 2 when a scenario or the spec is invalid.
+"""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+DEFAULT_SPEC = Path("spec/visors")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("sim", help="simulate scenarios with the verified logic in the loop")
+    p.add_argument("scenarios", nargs="+", type=Path, metavar="SCENARIO")
+    p.add_argument("--spec", type=Path, default=None, metavar="SPEC_DIR",
+                   help="spec directory (default: the scenario's spec: key, else spec/visors)")
+    p.add_argument("--plot", type=Path, default=None, metavar="DIR", help="write PNG plots here")
+    p.add_argument("--json", action="store_true", help="print a JSON report on stdout")
+    p.add_argument("--out", type=Path, default=None, metavar="FILE",
+                   help="results JSON (arrays go to FILE with .npz); default sim-results/<name>.json")
+    p.set_defaults(func=cmd_sim)
+
+
+def _progress(name: str):
+    if not sys.stderr.isatty():
+        return None
+
+    def show(frac: float) -> None:
+        bar = "#" * int(30 * frac)
+        sys.stderr.write(f"\r{name[:28]:28s} [{bar:30s}] {100 * frac:5.1f}%")
+        if frac >= 1.0:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+    return show
+
+
+def cmd_sim(args) -> int:
+    from ..spec.load import load_spec
+    from . import results as R
+    from .engine import run_scenario
+    from .replay import replay
+    from .scenario import is_counterexample, load_scenario, read_document
+
+    specs = {}
+
+    def spec_for(path: Path, declared):
+        where = args.spec or (Path(declared) if declared else DEFAULT_SPEC)
+        if declared and not args.spec and not where.is_absolute() and not where.exists():
+            where = (path.parent / where)
+        key = str(where)
+        if key not in specs:
+            specs[key] = load_spec(where)
+        return specs[key]
+
+    # validate everything first: an invalid scenario exits 2 before any run
+    jobs = []
+    for path in args.scenarios:
+        if is_counterexample(path):
+            jobs.append(("replay", path, spec_for(path, read_document(path).get("spec")), None))
+        else:
+            doc = read_document(path)
+            spec = spec_for(path, doc.get("spec"))
+            jobs.append(("sim", path, spec, load_scenario(path, spec)))
+    report, ok = [], True
+    for kind, path, spec, sc in jobs:
+        if kind == "replay":
+            r = replay(path, spec)
+            passed = r["reproduced"]
+            print(f"{'PASS' if passed else 'FAIL'}  {r['name']}: replay of prove counterexample to "
+                  f"{r['property']} ({len(r['trace'])} steps) reproduces the proof's trace")
+            for m in r["mismatches"]:
+                print(f"        {m}")
+            report.append({"scenario": r["name"], "kind": "replay", "passed": passed, **r})
+            ok &= passed
+            continue
+        result = run_scenario(sc, spec, _progress(sc.name))
+        checks = R.evaluate(result)
+        passed = all(c.passed for c in checks)
+        ok &= passed
+        print(f"{sc.name} ({sc.duration_s / 3600:.1f} h simulated in {result.wall_s:.1f} s)")
+        for c in checks:
+            print(f"  {'PASS' if c.passed else 'FAIL'}  {c.name}: {c.detail}")
+        out = args.out if (args.out and len(jobs) == 1) else (
+            (args.out.parent if args.out else Path("sim-results")) / f"{sc.name}.json")
+        js, npz = R.save(result, checks, out)
+        summary = R.summary(result, checks)
+        summary["results"] = {"json": str(js), "npz": str(npz)}
+        if args.plot:
+            from .plots import plot_all
+            summary["plots"] = [str(p) for p in plot_all(result, args.plot)]
+        report.append(summary)
+    if args.json:
+        print(json.dumps({"passed": ok, "scenarios": report}, indent=2, default=str))
+    return 0 if ok else 1

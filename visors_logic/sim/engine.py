@@ -1,0 +1,383 @@
+"""Closed-loop formation simulation: the verified logic in the loop.
+
+Both spacecraft run the real :class:`visors_logic.runtime.agent.Agent` at 1 Hz. Each second:
+
+1. injected faults start or end (scenario timeline) and ground commands fall due;
+2. each member's telemetry channels are derived from the simulation (prop temperature /
+   pressure / heartbeat, ISL radio current, FSW assert, nav_converged, planner_ok and
+   gnc_time_to_risk_s from the GNC-046 service); only channels whose value changed are written;
+3. messages due on the simulated ISL (link.py) are delivered, GNC events of the previous
+   second (orbit_reached, campaign_complete, cam_complete) are handed over, and both agents
+   tick (bus_warning / bus_event on a bus exit from FRP);
+4. a member whose agent says ``Runtime.maneuvering(state)`` (active role, maneuvering mode,
+   app running) plans with its GNC stand-in and executes the burns that fall due, if its
+   propulsion works; a member that is not maneuvering drops its plan;
+5. GNC-046 is re-evaluated when its cache is stale (gnc.py), navigation covariance evolves,
+   and transfer completion / campaign length / CAM completion generate the agents' events.
+
+Dynamics (plant.py) are queried only when GNC needs a state and at the end for the recorded
+history (vectorised), so a day of simulation costs about the agents' ticks.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Callable, Optional
+
+import numpy as np
+
+from ..runtime.agent import Agent
+from ..runtime.state import GroundCommand
+from ..runtime.step import Runtime
+from ..spec import ir
+from . import gnc as G
+from .link import Link, LinkConfig
+from .plant import INDEX, chief_from_config, make_plant
+from .scenario import Scenario
+
+MEMBERS = ("dsc", "osc")
+NAV_LINK_TIMEOUT_S = 10.0  # no remote GNSS data for this long: relative navigation degrades
+
+
+@dataclass
+class MemberSim:
+    id: str
+    agent: Agent
+    nav: G.Navigation
+    risk: G.CollisionRiskService
+    guidance: G.Guidance
+    faults: dict = field(default_factory=dict)      # active fault kind -> Fault
+    events: list = field(default_factory=list)      # GNC events for the next tick
+    last_rx: float = 0.0
+    dv_total: float = 0.0
+    dv_log: list = field(default_factory=list)      # (t, |dv|, purpose)
+    burns_skipped: int = 0
+    cams: int = 0
+    written: dict = field(default_factory=dict)     # last value written per channel
+    science_since: Optional[float] = None
+    campaign_sent: bool = False
+    transfer_ctx: tuple = ()
+    reached_sent: bool = False
+    prop_cycles_seen: int = 0
+    isl_cycles_seen: int = 0
+    pending_bus: list = field(default_factory=list)  # (t, bus_event)
+
+
+@dataclass
+class SimResult:
+    scenario: Scenario
+    times: np.ndarray
+    rtn: np.ndarray
+    roe: np.ndarray
+    rn_sep: np.ndarray
+    sigma: np.ndarray            # (K, 2) nav RN 1-sigma of dsc, osc
+    timeline: list               # (t, member, bus, app_running, mode, role, regime)
+    final: dict
+    dv_log: dict
+    dv_total: dict
+    cams: dict
+    both_active_s: float
+    both_active_autonomous_s: float
+    both_maneuvering_s: float
+    role_switches: int
+    events: list                 # (t, member, text)
+    link_stats: dict
+    risk_evaluations: dict
+    wall_s: float
+    a_m: float
+    final_roe: np.ndarray
+    period_s: float
+
+
+class Simulation:
+    def __init__(self, scenario: Scenario, spec: ir.Spec, runtime: Optional[Runtime] = None):
+        self.sc = scenario
+        self.spec = spec
+        self.rt = runtime or Runtime(spec)
+        rng = np.random.default_rng(scenario.seed)
+        orbit = scenario.orbit
+        self.chief = chief_from_config(float(orbit.get("altitude_km", 600.0)) * 1e3, orbit.get("inclination_deg"),
+                                       float(orbit.get("eccentricity", 1e-3)))
+        a = self.a = self.chief.a_m
+        form = scenario.formation
+        angle = math.radians(float(form.get("angle_deg", 90.0)))
+        self.targets = {"standby": G.standby_roe(a, angle), "science": G.science_roe(a, angle)}
+        kind = form.get("relative_orbit", "standby")
+        roe0 = np.asarray(form["roe_m"], float) / a if kind == "custom" else self.targets[kind]
+        j2, drag = bool(orbit.get("j2", True)), bool(orbit.get("drag", True))
+        self.plant = make_plant(scenario.dynamics, self.chief, roe0,
+                                (float(scenario.ballistic["dsc"]), float(scenario.ballistic["osc"])), j2, drag)
+        model = self.plant.model_at(0.0)
+        f = model.factors
+        self.period = 2 * math.pi / (f.arg_latitude_rate if j2 else f.n)
+        g = scenario.gnc
+        gcfg = G.GuidanceConfig(**{k: (int(v) if k in ("transfer_orbits", "science_orbits") else float(v))
+                                   for k, v in g.items() if k in G.GuidanceConfig.__dataclass_fields__})
+        ncfg = G.NavConfig(sigma_nominal_m=float(g.get("nav_sigma_m", 0.05)),
+                           growth_m_per_s=float(g.get("nav_growth_m_per_s", 1.0e-4)),
+                           reconverge_s=float(g.get("nav_reconverge_s", 600.0)))
+        rcfg = G.RiskConfig(period_s=float(g.get("risk_period_s", 600.0)), grid_s=float(g.get("risk_grid_s", 30.0)))
+        self.gcfg = gcfg
+        link = scenario.link
+        outages = [(f_.at_s, f_.end_s) for f_ in scenario.faults if f_.what == "isl_outage"]
+        self.link = Link(LinkConfig(float(link.get("latency_s", 1.0)), float(link.get("loss_probability", 0.0)),
+                                    outages), MEMBERS, rng)
+        self.rng = rng
+        self.members: dict[str, MemberSim] = {}
+        for m in MEMBERS:
+            agent = Agent(self.rt, m, state=self._initial_state(scenario.spacecraft[m]))
+            self.members[m] = MemberSim(m, agent, G.Navigation(ncfg, a, np.random.default_rng(rng.integers(1 << 32))),
+                                        G.CollisionRiskService(rcfg), G.Guidance(gcfg, 1.0 if m == "osc" else -1.0))
+        self.sub = {s: i for i, s in enumerate(self.rt.subsystems)}
+
+    def _initial_state(self, cfg: dict):
+        rt, spec = self.rt, self.spec
+        s = rt.initial_state()
+        bus = cfg.get("bus", spec.bus.hosts_software)
+        running = bool(cfg.get("app_running", bus == spec.bus.hosts_software))
+        variables = list(s.variables)
+        if "transfer_target" in cfg and "transfer_target" in rt.var_index:
+            variables[rt.var_index["transfer_target"]] = cfg["transfer_target"]
+        return s.evolve(bus=bus, app_running=running, mode=cfg.get("mode", "standby"),
+                        role=cfg.get("role", rt.passive) if running else rt.passive,
+                        regime=cfg.get("regime", "autonomous_nominal"), variables=tuple(variables),
+                        epoch=int(cfg.get("epoch", 0)), commissioned=True)
+
+    # ------------------------------------------------------------ telemetry
+    def _telemetry(self, ms: MemberSim, t: float) -> dict:
+        f = ms.faults
+        st = ms.agent.state
+        prop_on = st.subsystem_on[self.sub["prop"]] if "prop" in self.sub else True
+        isl_on = st.subsystem_on[self.sub["isl"]] if "isl" in self.sub else True
+        values = {
+            "prop_temperature_c": 60.0 if ("prop_hw" in f and prop_on) else 20.0,
+            "prop_heartbeat_age_s": (t - f["prop_sw"].at_s) if ("prop_sw" in f and prop_on) else 0.0,
+            "isl_radio_current_a": (2.0 if ("isl_hw" in f and f["isl_hw"].signature == "overcurrent") else 0.4)
+            if isl_on else 0.0,
+            "fsw_assert": "fsw_assert" in f,
+            "nav_converged": "nav_diverged" not in f,
+            "planner_ok": "planner_fail" not in f,
+        }
+        if "collision_risk_forced" in f:
+            values["gnc_time_to_risk_s"] = f["collision_risk_forced"].value
+        else:
+            values["gnc_time_to_risk_s"] = ms.risk.value(t)
+        w = ms.written
+        changed = {k: v for k, v in values.items() if w.get(k) != v}
+        w.update(changed)
+        return changed
+
+    def _radio_ok(self, ms: MemberSim) -> bool:
+        st = ms.agent.state
+        isl_on = st.subsystem_on[self.sub["isl"]] if "isl" in self.sub else True
+        return isl_on and "isl_hw" not in ms.faults
+
+    def _prop_ok(self, ms: MemberSim) -> bool:
+        st = ms.agent.state
+        prop_on = st.subsystem_on[self.sub["prop"]] if "prop" in self.sub else True
+        return prop_on and "prop_hw" not in ms.faults and "prop_sw" not in ms.faults
+
+    # ------------------------------------------------------------ main loop
+    def run(self, progress: Optional[Callable[[float], None]] = None) -> SimResult:
+        wall0 = time.perf_counter()
+        sc, rt, plant = self.sc, self.rt, self.plant
+        n_steps = int(round(sc.duration_s))
+        rec_every = max(1, int(round(sc.record_step_s)))
+        rec_t = np.arange(0, n_steps + 1, rec_every, dtype=float)
+        sigma = np.zeros((rec_t.size, 2))
+        starts = sorted(sc.faults, key=lambda f: f.at_s)
+        ends = sorted([f for f in sc.faults if f.duration_s is not None], key=lambda f: f.end_s)
+        ground = sorted(sc.ground, key=lambda g: g.at_s)
+        gi = si = ei = 0
+        timeline, events = [], []
+        prev = {}
+        both_active = both_active_auto = both_man = 0
+        role_switches = 0
+        autonomous = rt.autonomous_regimes
+        active_role = rt.active
+        mem = self.members
+        order = [mem[m] for m in MEMBERS]
+        out_msgs = {m: () for m in MEMBERS}
+        next_nav = 0.0
+        prog_every = max(1, n_steps // 100)
+        k_rec = 0
+        for step in range(n_steps + 1):
+            t = float(step)
+            # 1. faults and ground commands
+            while si < len(starts) and starts[si].at_s <= t:
+                f = starts[si]
+                si += 1
+                ms = mem[f.spacecraft]
+                if f.what == "bus_exit_sudden":
+                    ms.pending_bus.append((t, f.bus_event, False))
+                elif f.what == "bus_exit_warning":
+                    ms.pending_bus.append((t, None, True))
+                    ms.pending_bus.append((t + f.warning_s, f.bus_event, False))
+                elif f.what != "isl_outage":
+                    ms.faults[f.what] = f
+                events.append((t, f.spacecraft, f"fault starts: {f.what}"))
+            while ei < len(ends) and ends[ei].end_s <= t:
+                f = ends[ei]
+                ei += 1
+                ms = mem[f.spacecraft]
+                if ms.faults.get(f.what) is f:
+                    del ms.faults[f.what]
+                    events.append((t, f.spacecraft, f"fault ends: {f.what}"))
+            cmds = {m: [] for m in MEMBERS}
+            while gi < len(ground) and ground[gi].at_s <= t:
+                g = ground[gi]
+                gi += 1
+                cmds[g.spacecraft].append(GroundCommand(g.kind, g.name, g.epoch))
+                events.append((t, g.spacecraft, f"ground: {g.kind} {g.name}"))
+            # 2-3. telemetry, link, tick
+            outs = {}
+            for ms in order:
+                m = ms.id
+                inbox = self.link.receive(t, m, self._radio_ok(ms))
+                if inbox:
+                    ms.last_rx = t
+                bus_event, warning = None, False
+                if ms.pending_bus and ms.pending_bus[0][0] <= t:
+                    _, bus_event, warning = ms.pending_bus.pop(0)
+                tel = self._telemetry(ms, t)
+                ev = ms.events
+                ms.events = []
+                outs[m] = ms.agent.tick(t, tel, inbox, ev, cmds[m], bus_event, warning)
+                if "fsw_assert" in ms.faults and not ms.agent.state.app_running:
+                    del ms.faults["fsw_assert"]  # the assert was handled: the app is down
+            for ms in order:
+                other = "osc" if ms.id == "dsc" else "dsc"
+                self.link.send(t, ms.id, other, outs[ms.id].messages, self._radio_ok(ms))
+            # timelines, role bookkeeping, invariants
+            a_s, b_s = order[0].agent.state, order[1].agent.state
+            for ms, st in ((order[0], a_s), (order[1], b_s)):
+                key = (st.bus, st.app_running, st.mode, st.role, st.regime)
+                old = prev.get(ms.id)
+                if key != old:
+                    if old is not None and old[3] != key[3]:
+                        role_switches += 1
+                    prev[ms.id] = key
+                    timeline.append((t, ms.id) + key)
+                for line in outs[ms.id].log:
+                    events.append((t, ms.id, line))
+                self._power_cycle_repairs(ms, st)
+            if a_s.role == active_role and b_s.role == active_role and a_s.app_running and b_s.app_running:
+                both_active += 1
+                if a_s.regime in autonomous or b_s.regime in autonomous:
+                    both_active_auto += 1
+            # 4. guidance and execution
+            man = 0
+            for ms in order:
+                if rt.maneuvering(ms.agent.state):
+                    man += 1
+                    self._guide(ms, t, events)
+                elif ms.guidance.plan or ms.guidance.context:
+                    ms.guidance.reset()
+            if man == 2:
+                both_man += 1
+            # 5. navigation, GNC-046, GNC events (cheap checks every tick, work when due)
+            if t >= next_nav:
+                next_nav = t + 10.0
+                for ms in order:
+                    ms.nav.update(t, "nav_diverged" in ms.faults or t - ms.last_rx > NAV_LINK_TIMEOUT_S)
+                    if ms.agent.state.app_running:
+                        if ms.risk.due(t, ms.nav.sigma):
+                            self._evaluate_risk(ms, t)
+                        self._gnc_events(ms, t, events)
+            if k_rec < rec_t.size and step == rec_t[k_rec]:
+                sigma[k_rec] = (order[0].nav.sigma, order[1].nav.sigma)
+                k_rec += 1
+            if progress and step % prog_every == 0:
+                progress(step / max(1, n_steps))
+        rtn, roe = plant.history(rec_t)
+        rn = np.hypot(rtn[:, 0], rtn[:, 2])
+        final = {m: {"bus": ms.agent.state.bus, "app_running": ms.agent.state.app_running,
+                     "mode": ms.agent.state.mode, "role": ms.agent.state.role, "regime": ms.agent.state.regime,
+                     "epoch": ms.agent.state.epoch} for m, ms in mem.items()}
+        if progress:
+            progress(1.0)
+        return SimResult(sc, rec_t, rtn, roe, rn, sigma, timeline, final,
+                         {m: ms.dv_log for m, ms in mem.items()}, {m: ms.dv_total for m, ms in mem.items()},
+                         {m: ms.cams for m, ms in mem.items()}, float(both_active), float(both_active_auto),
+                         float(both_man), role_switches, events,
+                         {"sent": dict(self.link.sent), "delivered": dict(self.link.delivered),
+                          "lost": dict(self.link.lost)},
+                         {m: ms.risk.evaluations for m, ms in mem.items()}, time.perf_counter() - wall0,
+                         self.a, plant.roe(float(n_steps)), self.period)
+
+    # ------------------------------------------------------------ pieces
+    def _power_cycle_repairs(self, ms: MemberSim, st) -> None:
+        """A power cycle (L1) clears a non-persistent SW fault of that subsystem."""
+        if "prop" in self.sub:
+            n = st.power_cycles[self.sub["prop"]]
+            if n != ms.prop_cycles_seen:
+                ms.prop_cycles_seen = n
+                f = ms.faults.get("prop_sw")
+                if f is not None and not f.persistent:
+                    del ms.faults["prop_sw"]
+
+    def _estimate(self, ms: MemberSim, t: float, with_model: bool = True):
+        degraded = "nav_diverged" in ms.faults or t - ms.last_rx > NAV_LINK_TIMEOUT_S
+        ms.nav.update(t, degraded)
+        x = ms.nav.estimate(self.plant.roe(t))
+        return (self.plant.model_at(t) if with_model else None), x
+
+    def _evaluate_risk(self, ms: MemberSim, t: float) -> None:
+        model, x = self._estimate(ms, t)
+        ms.risk.evaluate(t, model, x, ms.nav.covariance(), ms.nav.sigma, ms.nav.growth)
+
+    def _guide(self, ms: MemberSim, t: float, events: list) -> None:
+        st = ms.agent.state
+        gd = ms.guidance
+        target = st.variables[self.rt.var_index["transfer_target"]] if "transfer_target" in self.rt.var_index else "standby"
+        context = (st.mode, target if st.mode == "transfer" else "")
+        if "planner_fail" not in ms.faults and (context != gd.context or t >= gd.next_cycle):
+            model, x = self._estimate(ms, t)
+            gd.replan(t, st.mode, target, model, x, ms.nav.sigma, self.targets)
+        burn = gd.due(t)
+        if burn is None:
+            return
+        if not self._prop_ok(ms):
+            ms.burns_skipped += 1
+            events.append((t, ms.id, f"burn skipped (propulsion unavailable): {burn.purpose}"))
+            return
+        dv = G.execute(burn.dv, self.gcfg, self.rng)
+        self.plant.impulse(t, INDEX[ms.id], dv)
+        mag = float(np.linalg.norm(dv))
+        ms.dv_total += mag
+        ms.dv_log.append((t, mag, burn.purpose))
+        events.append((t, ms.id, f"burn {burn.purpose}: {mag * 1e3:.2f} mm/s"))
+        for other in self.members.values():
+            other.risk.invalidate()
+        if burn.purpose == "cam":
+            ms.cams += 1
+            ms.events.append("cam_complete")
+
+    def _gnc_events(self, ms: MemberSim, t: float, events: list) -> None:
+        st = ms.agent.state
+        if st.mode == "science":
+            if ms.science_since is None:
+                ms.science_since, ms.campaign_sent = t, False
+            elif not ms.campaign_sent and t - ms.science_since >= self.gcfg.science_orbits * self.period:
+                ms.events.append("campaign_complete")
+                ms.campaign_sent = True
+                events.append((t, ms.id, "GNC: campaign_complete"))
+        else:
+            ms.science_since = None
+        if st.mode == "transfer":
+            target = st.variables[self.rt.var_index["transfer_target"]]
+            if ms.transfer_ctx != ("transfer", target):
+                ms.transfer_ctx, ms.reached_sent = ("transfer", target), False
+            if not ms.reached_sent and t % 60.0 == 0.0 and not ms.guidance.plan:
+                _, x = self._estimate(ms, t, with_model=False)
+                if ms.guidance.transfer_done(x, self.targets[target], self.a, target):
+                    ms.events.append("orbit_reached")
+                    ms.reached_sent = True
+                    events.append((t, ms.id, f"GNC: orbit_reached ({target})"))
+        else:
+            ms.transfer_ctx = ()
+
+
+def run_scenario(scenario: Scenario, spec: ir.Spec, progress=None) -> SimResult:
+    return Simulation(scenario, spec).run(progress)

@@ -1,0 +1,399 @@
+"""GNC stand-ins: relative navigation, maneuver planning and execution, GNC-046 and GNC-047.
+
+Simple, but each piece does what its flight counterpart is specified to do:
+
+* :class:`Navigation` -- the estimate is the true ROE plus a Gaussian error (AR(1) in time, so it
+  does not jitter from query to query) with covariance ``P = (sigma/a)^2 diag(k)``. The RN-plane
+  1-sigma ``sigma`` is ``sigma_nominal_m`` while the filter is converged and the ISL brings the
+  remote's GNSS data; otherwise it grows linearly at ``growth_m_per_s`` (propagation without
+  measurements), and it relaxes back with time constant ``reconverge_s`` once both return.
+* :class:`Guidance` -- impulsive ROE control through the Gauss variational equations (roe.py
+  gve_matrix) composed with the J2/drag STM: in each control cycle of one orbit it places a
+  tangential/radial pair at the argument of latitude of the wanted relative-eccentricity change
+  and half an orbit later, and a normal burn at the argument of latitude of the wanted
+  relative-inclination change (the fuel-optimal locations for e and i), and solves the
+  resulting linear system for the burns by least squares. Standby and science keeping correct
+  the full error when it exceeds a deadband; a transfer spreads the change over
+  ``transfer_orbits`` cycles (closed loop: every cycle re-plans from the latest estimate).
+* :class:`CollisionRiskService` (GNC-046) -- next time within 24 h at which the RN separation
+  minus 3 sigma falls below 5 m, on a vectorised grid using :func:`.safety.rn_margin` (STM
+  propagation of the estimate and its covariance) plus the linear sigma growth expected while
+  navigation is degraded. Evaluated every ``period_s``, cached, and re-evaluated after any
+  maneuver or when sigma grew by more than ``regrow_factor`` since the last evaluation.
+* :func:`plan_cam` (GNC-047) -- one impulse, executed ``lead_s`` after the decision, whose T/N
+  direction and magnitude are searched so that the closed-form minimum RN separation minus
+  3 sigma is at least ``safe_m`` within the next orbit (the e/i ellipse is set by the burn), with
+  the smallest delta-v up to the ConOps Table 4 escape allocation (150 mm/s).
+* :func:`execute` -- applies a proportional (1-sigma ``scale``) and absolute per-axis
+  (``abs_m_s``) execution error.
+
+Relative orbits of ConOps Table 3 (:func:`standby_roe`, :func:`science_roe`): parallel e/i
+vectors. Standby: 200 m minimum cross-track (RN) separation. Science: 20 m minimum
+cross-track separation, and an along-track offset chosen so that the separation is 40 m at the
+alignment point (u - phi = -90 deg, where the radial offset is zero): |(a dl - 40, -20)| = 40 m.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Optional
+
+import numpy as np
+
+from .roe import RelativeOrbitModel, gve_matrix
+from .safety import GNC046_HORIZON_S, GNC046_THRESHOLD_M, min_rn_separation, rn_margin
+
+STANDBY_MIN_RN_M = 200.0    # [CONOPS] Table 3
+SCIENCE_MIN_RN_M = 20.0     # [CONOPS] Table 3
+SCIENCE_SEPARATION_M = 40.0  # [CONOPS] 40 m focal length at alignment
+ESCAPE_BUDGET_M_S = 0.150   # [CONOPS] Table 4 collision avoidance (escape) 150 mm/s
+
+NO_RISK_S = 1.0e9  # the gnc_time_to_risk_s channel's "none within 24 h" value (monitors.yaml)
+
+
+def ei_roe(sep_e_m: float, sep_i_m: float, angle_rad: float, a_m: float, dlambda_m: float = 0.0) -> np.ndarray:
+    return np.array([0.0, dlambda_m, sep_e_m * math.cos(angle_rad), sep_e_m * math.sin(angle_rad),
+                     sep_i_m * math.cos(angle_rad), sep_i_m * math.sin(angle_rad)]) / a_m
+
+
+def standby_roe(a_m: float, angle_rad: float = math.radians(90.0)) -> np.ndarray:
+    return ei_roe(STANDBY_MIN_RN_M, STANDBY_MIN_RN_M, angle_rad, a_m)
+
+
+def science_roe(a_m: float, angle_rad: float = math.radians(90.0)) -> np.ndarray:
+    along = SCIENCE_SEPARATION_M - math.sqrt(SCIENCE_SEPARATION_M ** 2 - SCIENCE_MIN_RN_M ** 2)
+    return ei_roe(SCIENCE_MIN_RN_M, SCIENCE_MIN_RN_M, angle_rad, a_m, dlambda_m=along)
+
+
+def closed_form_min_rn(roe: np.ndarray, a_m: float) -> np.ndarray:
+    x = np.asarray(roe, float)
+    return min_rn_separation(x[..., 2:4], x[..., 4:6], a_m)
+
+
+# ------------------------------------------------------------------ navigation
+
+@dataclass
+class NavConfig:
+    sigma_nominal_m: float = 0.05
+    growth_m_per_s: float = 1.0e-4
+    reconverge_s: float = 600.0
+    correlation_s: float = 300.0
+    shape: tuple = (0.01, 4.0, 1.0, 1.0, 1.0, 1.0)  # variance ratios of (da, dl, dex, dey, dix, diy)
+
+
+class Navigation:
+    def __init__(self, config: NavConfig, a_m: float, rng: np.random.Generator):
+        self.c, self.a, self.rng = config, a_m, rng
+        self.sigma = config.sigma_nominal_m
+        self.degraded = False
+        self.t = 0.0
+        self.z = rng.standard_normal(6)
+        self._shape = np.sqrt(np.asarray(config.shape, float))
+
+    def update(self, t: float, degraded: bool) -> None:
+        dt = t - self.t
+        if dt <= 0:
+            self.degraded = degraded
+            return
+        if self.degraded:
+            self.sigma += self.c.growth_m_per_s * dt
+        else:
+            s0 = self.c.sigma_nominal_m
+            self.sigma = s0 + (self.sigma - s0) * math.exp(-dt / self.c.reconverge_s)
+        rho = math.exp(-dt / self.c.correlation_s)
+        self.z = rho * self.z + math.sqrt(1 - rho * rho) * self.rng.standard_normal(6)
+        self.t, self.degraded = t, degraded
+
+    @property
+    def growth(self) -> float:
+        return self.c.growth_m_per_s if self.degraded else 0.0
+
+    def covariance(self) -> np.ndarray:
+        return np.diag((self.sigma / self.a * self._shape) ** 2)
+
+    def estimate(self, truth_roe: np.ndarray) -> np.ndarray:
+        return np.asarray(truth_roe, float) + self.sigma / self.a * self._shape * self.z
+
+
+# ------------------------------------------------------------------ GNC-046
+
+@dataclass
+class RiskConfig:
+    period_s: float = 600.0
+    grid_s: float = 30.0
+    regrow_factor: float = 1.2
+    n_sigma: float = 3.0
+    threshold_m: float = GNC046_THRESHOLD_M
+    horizon_s: float = GNC046_HORIZON_S
+
+
+def time_to_risk(model: RelativeOrbitModel, roe: np.ndarray, cov: np.ndarray, growth_m_per_s: float,
+                 c: RiskConfig) -> Optional[float]:
+    """First time [s from the model epoch] within the horizon at which RN separation minus
+    n sigma (sigma from the propagated covariance plus linear growth) is below the threshold."""
+    tau = np.arange(0.0, c.horizon_s + c.grid_s, c.grid_s)
+    sep, sigma = rn_margin(model, roe, cov, tau)
+    margin = sep - c.n_sigma * (sigma + growth_m_per_s * tau)
+    below = np.flatnonzero(margin < c.threshold_m)
+    if below.size == 0:
+        return None
+    k = int(below[0])
+    if k == 0:
+        return 0.0
+    m0, m1 = margin[k - 1], margin[k]  # linear interpolation of the crossing
+    return float(tau[k - 1] + (m0 - c.threshold_m) / (m0 - m1) * c.grid_s)
+
+
+class CollisionRiskService:
+    def __init__(self, config: RiskConfig):
+        self.c = config
+        self.t_eval = -math.inf
+        self.sigma_eval = 0.0
+        self.result: Optional[float] = None
+        self.evaluations = 0
+        self.stale = True
+
+    def invalidate(self) -> None:
+        """A maneuver changed the orbit: re-evaluate at the next opportunity (the cached value is
+        reported until then)."""
+        self.stale = True
+
+    def due(self, t: float, sigma: float) -> bool:
+        return (self.stale or t - self.t_eval >= self.c.period_s
+                or sigma > self.c.regrow_factor * self.sigma_eval)
+
+    def evaluate(self, t: float, model: RelativeOrbitModel, roe: np.ndarray, cov: np.ndarray,
+                 sigma: float, growth: float) -> None:
+        self.result = time_to_risk(model, roe, cov, growth, self.c)
+        self.t_eval, self.sigma_eval, self.stale = t, sigma, False
+        self.evaluations += 1
+
+    def value(self, t: float) -> float:
+        """The gnc_time_to_risk_s channel: cached prediction aged to ``t``."""
+        if self.result is None:
+            return NO_RISK_S
+        return max(0.0, self.result - (t - self.t_eval))
+
+
+# ------------------------------------------------------------------ guidance
+
+@dataclass
+class Burn:
+    t: float
+    dv: np.ndarray  # RTN, m/s, of the maneuvering spacecraft
+    purpose: str
+
+
+@dataclass
+class GuidanceConfig:
+    transfer_orbits: int = 5
+    science_orbits: int = 10
+    lead_s: float = 120.0
+    standby_deadband_m: float = 10.0
+    science_deadband_m: float = 0.5
+    standby_tolerance_m: float = 10.0
+    science_tolerance_m: float = 2.0
+    min_burn_m_s: float = 5.0e-5
+    cam_lead_s: float = 60.0
+    cam_safe_m: float = 50.0
+    exec_scale: float = 0.01
+    exec_abs_m_s: float = 1.0e-4
+
+
+def _next_time_at(u_target: float, t0: float, u0: float, u_rate: float) -> float:
+    du = (u_target - u0) % (2 * math.pi)
+    return t0 + du / u_rate
+
+
+RADIAL_WEIGHT = 0.25  # radial burns are ~2x less efficient for e and cost drift: penalise them
+QUADRATURE_WEIGHT = 0.5
+CLOSE_RN_M = 60.0
+
+
+def plan_to(model: RelativeOrbitModel, t_now: float, x_est: np.ndarray, target: np.ndarray, t_end: float,
+            lead_s: float, sign: float, purpose: str,
+            anchors: Optional[tuple[float, float]] = None) -> tuple[list[Burn], tuple[float, float]]:
+    """Burns that bring the ROE from the estimate ``x_est`` (at ``t_now``, the epoch of
+    ``model``) to ``target`` at ``t_end``. ``sign`` is +1 for the OSC (the ROE's deputy) and -1
+    for the DSC (a chief burn changes the ROE by minus its GVE effect).
+
+    Nodes every half orbit: tangential (and penalised radial) burns starting at the argument of
+    latitude of the wanted relative e-vector change, normal burns starting at that of the wanted
+    relative i-vector change (the fuel-optimal locations). Over at least three in-plane nodes
+    the tangential pattern meets da, the e-vector and dlambda at the cost of the two-burn
+    e-vector change. The weighted minimum-norm least-squares solution of the linear system (GVE
+    composed with the STM to ``t_end``) spreads the change evenly over the nodes, so a long
+    transfer shrinks or grows the e/i vectors progressively (passive safety all along).
+    ``anchors`` (t_e, t_i) pin the node grids (t_e + k T/2, t_i + k T/2) so that a closed-loop
+    re-plan keeps the alternating pattern instead of skipping half-orbit nodes. Returns (burns,
+    anchors).
+    """
+    f = model.factors
+    u_rate = f.arg_latitude_rate if model.j2 else f.n
+    period = 2 * math.pi / u_rate
+    a = model.chief.a_m
+    t_start = t_now + lead_s
+    coast0 = model.propagate(x_est, max(t_end, t_start + 2 * period) - t_now)[0]
+    want0 = np.asarray(target, float) - coast0
+    u_start = model.chief.u_rad + u_rate * lead_s
+    ue = math.atan2(want0[3], want0[2]) if math.hypot(want0[2], want0[3]) * a > 1e-3 else u_start
+    ui = math.atan2(want0[5], want0[4]) if math.hypot(want0[4], want0[5]) * a > 1e-3 else u_start
+    if anchors is None:
+        anchors = (_next_time_at(ue, t_start, u_start, u_rate), _next_time_at(ui, t_start, u_start, u_rate))
+    half = 0.5 * period
+    t1 = anchors[0] + max(0, math.ceil((t_start - anchors[0]) / half)) * half
+    t3 = anchors[1] + max(0, math.ceil((t_start - anchors[1]) / half)) * half
+    t_end = max(t_end, t1 + period + 60.0, t3 + 0.5 * period + 60.0)
+    want = np.asarray(target, float) - model.propagate(x_est, t_end - t_now)[0]
+    if np.max(np.abs(want)) * a < 1e-3:
+        return [], anchors
+    # Near the science orbit a tangential burn's da would shift the RN ellipse radially by as much
+    # as it changes the e-vector, eating the passive-safety margin: there the e-vector is changed
+    # with radial burns (no da, twice the delta-v), elsewhere with tangential ones.
+    close = float(closed_form_min_rn(x_est, a)) < CLOSE_RN_M
+    w_t, w_r = (RADIAL_WEIGHT, 1.0) if close else (1.0, RADIAL_WEIGHT)
+    nodes = []
+    tk = t1
+    while tk <= t_end - 30.0:
+        nodes += [(tk, 1, w_t), (tk, 0, w_r)]
+        tk += 0.5 * period
+    tk = t3
+    while tk <= t_end - 30.0:
+        # normal burns at the i-change node, and (penalised) a quarter orbit later: the only way
+        # to correct an i-vector error perpendicular to the planned change
+        nodes += [(tk, 2, 1.0), (tk + 0.25 * period, 2, QUADRATURE_WEIGHT)]
+        tk += 0.5 * period
+    times = np.array([n[0] for n in nodes])
+    chief = model.chief_at(times - t_now)
+    g = gve_matrix(chief[:, 0], chief[:, 5])            # (K, 6, 3)
+    phi = model.stm(t_end - times)                      # (K, 6, 6)
+    axes = np.array([n[1] for n in nodes])
+    weights = np.array([n[2] for n in nodes])
+    cols = np.einsum("kij,kj->ki", phi, g[np.arange(len(nodes)), :, axes]) * (sign * weights)[:, None]
+    y, *_ = np.linalg.lstsq(cols.T, want, rcond=1e-6)
+    burns: dict[float, np.ndarray] = {}
+    for (tk, ax, w), value in zip(nodes, y):
+        burns.setdefault(float(round(tk)), np.zeros(3))[ax] += w * value
+    return [Burn(tk, dv, purpose) for tk, dv in sorted(burns.items()) if np.linalg.norm(dv) > 0], anchors
+
+
+def plan_cam(model: RelativeOrbitModel, t_now: float, x_est: np.ndarray, sigma_m: float, sign: float,
+             lead_s: float = 60.0, safe_m: float = 50.0, budget_m_s: float = ESCAPE_BUDGET_M_S) -> Burn:
+    """GNC-047: one impulse giving a safe minimum RN separation within one orbit (module doc)."""
+    t_b = t_now + lead_s
+    chief = model.chief_at(lead_s)[0]
+    a = chief[0]
+    x_b = model.propagate(x_est, lead_s)[0]
+    g = gve_matrix(chief[0], chief[5]) * sign
+    theta = np.linspace(0.0, 2 * math.pi, 72, endpoint=False)
+    mags = np.linspace(0.002, budget_m_s, 75)
+    dirs = np.stack([np.zeros_like(theta), np.cos(theta), np.sin(theta)], axis=1)  # T/N plane
+    dv = mags[:, None, None] * dirs[None, :, :]                   # (M, D, 3)
+    x = x_b + np.einsum("ij,mdj->mdi", g, dv)
+    margin = closed_form_min_rn(x, a) - 3.0 * sigma_m
+    ok = margin >= safe_m
+    if ok.any():
+        m_idx = int(np.argmax(ok.any(axis=1)))
+        d_idx = int(np.argmax(np.where(ok[m_idx], margin[m_idx], -np.inf)))
+    else:
+        m_idx = len(mags) - 1
+        d_idx = int(np.argmax(margin[m_idx]))
+    return Burn(t_b, dv[m_idx, d_idx].copy(), "cam")
+
+
+def execute(dv: np.ndarray, cfg: GuidanceConfig, rng: np.random.Generator) -> np.ndarray:
+    dv = np.asarray(dv, float)
+    return dv * (1.0 + cfg.exec_scale * rng.standard_normal()) + cfg.exec_abs_m_s * rng.standard_normal(3)
+
+
+class Guidance:
+    """The maneuver planner of one spacecraft; used only while its agent may maneuver.
+
+    Closed loop: every orbit the remaining burns are re-planned from the latest estimate. A
+    transfer has a deadline of ``transfer_orbits`` orbits after it starts; keeping corrects the
+    error over one orbit when it exceeds the deadband; after a transfer's deadline a residual
+    error beyond tolerance gets one-orbit corrections."""
+
+    def __init__(self, cfg: GuidanceConfig, sign: float):
+        self.cfg, self.sign = cfg, sign
+        self.plan: list[Burn] = []
+        self.context: tuple = ()
+        self.next_cycle = -math.inf
+        self.t_end = -math.inf
+        self.anchors = None
+        self.cam_flown = False
+
+    def reset(self) -> None:
+        self.plan, self.context, self.next_cycle, self.t_end = [], (), -math.inf, -math.inf
+
+    def due(self, t: float) -> Optional[Burn]:
+        if self.plan and self.plan[0].t <= t:
+            return self.plan.pop(0)
+        return None
+
+    def tolerance(self, name: str) -> float:
+        return self.cfg.science_tolerance_m if name == "science" else self.cfg.standby_tolerance_m
+
+    def replan(self, t: float, mode: str, target_name: str, model: RelativeOrbitModel, x_est: np.ndarray,
+               sigma: float, targets: dict) -> None:
+        """Called when the context changed or a cycle is due."""
+        c = self.cfg
+        period = 2 * math.pi / (model.factors.arg_latitude_rate if model.j2 else model.factors.n)
+        a = model.chief.a_m
+        context = (mode, target_name if mode == "transfer" else "")
+        if context != self.context:
+            self.plan, self.context = [], context
+            self.t_end = t + c.lead_s + c.transfer_orbits * period if mode == "transfer" else -math.inf
+            self.anchors = None
+            if mode == "escape":
+                self.cam_flown = False
+        if mode == "escape":
+            if not self.cam_flown:
+                self.plan = [plan_cam(model, t, x_est, sigma, self.sign, c.cam_lead_s, c.cam_safe_m)]
+                self.cam_flown = True
+            self.next_cycle = math.inf
+            return
+        final_phase = t >= self.t_end - period - c.lead_s
+        if self.plan and (mode != "transfer" or final_phase):
+            # finish a pattern that is under way: a partial tangential pattern leaves a drift
+            self.next_cycle = self.plan[-1].t + 1.0
+            return
+        burns: list[Burn] = []
+        if mode == "transfer":
+            target = targets[target_name]
+            if not final_phase:
+                burns, self.anchors = plan_to(model, t, x_est, target, self.t_end, c.lead_s, self.sign, "transfer",
+                                              self.anchors)
+            elif float(np.max(np.abs(x_est - target))) * a > self.tolerance(target_name):
+                burns, _ = plan_to(model, t, x_est, target, t + c.lead_s + 1.5 * period, c.lead_s, self.sign,
+                                   "transfer_correction")
+        elif mode in ("standby", "science"):
+            target = targets[mode]
+            deadband = c.standby_deadband_m if mode == "standby" else c.science_deadband_m
+            coast = model.propagate(x_est, period)[0]
+            if np.max(np.abs(coast - target)) * a > deadband:
+                burns, _ = plan_to(model, t, x_est, target, t + c.lead_s + 1.5 * period, c.lead_s, self.sign,
+                                   f"{mode}_keeping")
+        self.plan = [b for b in burns if np.linalg.norm(b.dv) >= c.min_burn_m_s]
+        if mode == "transfer" and not final_phase:
+            # closed loop: after each burn, re-plan the rest from a fresh estimate
+            self.next_cycle = self._after_first_cluster(t + period)
+        elif self.plan:
+            self.next_cycle = self.plan[-1].t + 1.0
+        else:
+            self.next_cycle = t + (60.0 if mode == "transfer" else period)
+
+    def _after_first_cluster(self, default: float) -> float:
+        """Just after the first group of burns closer than the lead time to each other (a
+        re-plan may not move burns that are already inside the lead time)."""
+        if not self.plan:
+            return default
+        end = self.plan[0].t
+        for b in self.plan[1:]:
+            if b.t - end > self.cfg.lead_s:
+                break
+            end = b.t
+        return end + 1.0
+
+    def transfer_done(self, x_est: np.ndarray, target: np.ndarray, a_m: float, target_name: str) -> bool:
+        return float(np.max(np.abs(x_est - target))) * a_m <= self.tolerance(target_name) and not self.plan

@@ -1,0 +1,183 @@
+"""The formation's true relative motion for the closed-loop simulation (the "plant").
+
+Two interchangeable dynamics back ends, selected by a scenario's ``dynamics:`` key:
+
+* ``roe`` (default, fast): the secular ROE model of :mod:`.roe` (J2 STM of Koenig et al. 2017 plus
+  the differential-drag rate from the two ballistic coefficients), restarted at every impulse
+  with the chief's mean elements carried forward. Exact between impulses for that model, so
+  propagation costs one 6x6 STM per query and nothing per second. It omits short-period J2
+  terms and relative effects of order e_c |x| and |x|^2 (sub-metre at 200 m).
+* ``truth``: both spacecraft integrated in ECI with :func:`.truth.propagate` (two-body + J2 +
+  drag with per-spacecraft ballistic coefficients, RK4 at 10 s, 1 s dense output), in chunks
+  of ``chunk_s`` seconds; an impulse cuts the current chunk at its time and starts a new one.
+  The relative state reported is osculating (RTN from eci_to_rtn, ROE from roe_from_states).
+
+Both use the same convention: the ROE (and RTN) are those of the OSC relative to the DSC (the
+geometric reference, whatever the roles). A DSC impulse changes the ROE by minus its GVE effect.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .elements import U, deputy_state_from_roe, kepler_to_state, mean_argument_of_latitude, roe_from_states
+from .elements import state_to_nonsingular
+from .roe import ChiefOrbit, RelativeOrbitModel, differential_drag_rate, gve_matrix, roe_to_rtn
+from .truth import ForceModel, apply_impulse_rtn, eci_to_rtn, propagate
+
+#: Index of each spacecraft in the plant (the DSC is the geometric reference).
+INDEX = {"dsc": 0, "osc": 1}
+
+
+def chief_from_config(altitude_m: float, inclination_deg: float | None, e: float = 1e-3,
+                      argp_deg: float = 90.0, raan_deg: float = 17.0, u0_deg: float = 0.0) -> ChiefOrbit:
+    from .constants import R_EARTH_M
+    from .elements import sun_synchronous_inclination
+    a = R_EARTH_M + altitude_m
+    inc = math.radians(inclination_deg) if inclination_deg is not None else sun_synchronous_inclination(a)
+    w = math.radians(argp_deg)
+    return ChiefOrbit(a, e * math.cos(w), e * math.sin(w), inc, math.radians(raan_deg), math.radians(u0_deg))
+
+
+class RoePlant:
+    """Fast secular ROE dynamics, restarted at impulses (module docstring)."""
+
+    kind = "roe"
+
+    def __init__(self, chief: ChiefOrbit, roe0: np.ndarray, ballistic: tuple[float, float], j2: bool = True,
+                 drag: bool = True):
+        rate = differential_drag_rate(chief.a_m, chief.i_rad, ballistic[0], ballistic[1],
+                                      chief.eccentricity) if drag else 0.0
+        self.j2, self.da_rate = j2, rate
+        self.segments: list[tuple[float, RelativeOrbitModel, np.ndarray]] = [
+            (0.0, RelativeOrbitModel(chief, j2=j2, da_rate_per_s=rate), np.asarray(roe0, float).copy())]
+
+    @property
+    def model(self) -> RelativeOrbitModel:
+        """The model of the current segment (epoch = the last impulse)."""
+        return self.segments[-1][1]
+
+    def model_at(self, t: float) -> RelativeOrbitModel:
+        """A relative orbit model with its epoch at ``t`` (for the on-board GNC's predictions)."""
+        t0, model, _ = self.segments[-1]
+        return RelativeOrbitModel(ChiefOrbit.from_array(model.chief_at(t - t0)[0]), j2=self.j2,
+                                  da_rate_per_s=self.da_rate)
+
+    def roe(self, t: float) -> np.ndarray:
+        t0, model, x0 = self.segments[-1]
+        return model.propagate(x0, t - t0)[0]
+
+    def chief(self, t: float) -> np.ndarray:
+        t0, model, _ = self.segments[-1]
+        return model.chief_at(t - t0)[0]
+
+    def a_u(self, t: float) -> tuple[float, float]:
+        c = self.chief(t)
+        return float(c[0]), float(c[U])
+
+    def impulse(self, t: float, spacecraft: int, dv_rtn: np.ndarray) -> None:
+        t0, model, x0 = self.segments[-1]
+        chief = model.chief_at(t - t0)[0]
+        x = model.propagate(x0, t - t0)[0]
+        sign = 1.0 if spacecraft == 1 else -1.0
+        x = x + sign * gve_matrix(chief[0], chief[U]) @ np.asarray(dv_rtn, float)
+        new = RelativeOrbitModel(ChiefOrbit.from_array(chief), j2=self.j2, da_rate_per_s=self.da_rate)
+        self.segments.append((t, new, x))
+
+    def history(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Relative RTN (K, 6) [m, m/s] and ROE (K, 6) at the given times (vectorised)."""
+        times = np.asarray(times, float)
+        rtn = np.empty((times.size, 6))
+        roe = np.empty((times.size, 6))
+        starts = np.array([s[0] for s in self.segments])
+        which = np.searchsorted(starts, times, side="right") - 1
+        for k, (t0, model, x0) in enumerate(self.segments):
+            sel = np.flatnonzero(which == k)
+            if sel.size:
+                dt = times[sel] - t0
+                x = model.propagate(x0, dt)
+                c = model.chief_at(dt)
+                roe[sel] = x
+                rtn[sel] = roe_to_rtn(x, c[:, 0], c[:, U])
+        return rtn, roe
+
+
+class TruthPlant:
+    """ECI truth propagation of both spacecraft in chunks (module docstring)."""
+
+    kind = "truth"
+
+    def __init__(self, chief: ChiefOrbit, roe0: np.ndarray, ballistic: tuple[float, float], j2: bool = True,
+                 drag: bool = True, chunk_s: float = 600.0, step_s: float = 10.0):
+        e = chief.eccentricity
+        w = math.atan2(chief.e_y, chief.e_x)
+        c0 = kepler_to_state(chief.a_m, e, chief.i_rad, chief.raan_rad, w, (chief.u_rad - w))
+        d0 = deputy_state_from_roe(c0, np.asarray(roe0, float))
+        self.force = ForceModel(j2=j2, drag=drag)
+        self.ballistic = np.array(ballistic, float)
+        self.chunk_s, self.step_s = chunk_s, step_s
+        self.chief_mean = chief
+        self.j2 = j2
+        self.da_rate = differential_drag_rate(chief.a_m, chief.i_rad, ballistic[0], ballistic[1], e) if drag else 0.0
+        self.chunks: list[tuple[float, np.ndarray]] = []  # (t_start, states (K, 2, 6) at 1 s)
+        self._start(0.0, np.array([c0, d0]))
+
+    def _start(self, t0: float, states: np.ndarray) -> None:
+        traj = propagate(states, self.ballistic, self.chunk_s, step_s=self.step_s, force=self.force,
+                         output_step_s=1.0)
+        self.chunks.append((t0, traj.states))
+
+    def states(self, t: float) -> np.ndarray:
+        t0, s = self.chunks[-1]
+        k = int(round(t - t0))
+        while k >= len(s) - 1:  # chunk exhausted: continue from its last sample
+            self._start(t0 + len(s) - 1, s[-1])
+            t0, s = self.chunks[-1]
+            k = int(round(t - t0))
+        return s[k]
+
+    def roe(self, t: float) -> np.ndarray:
+        s = self.states(t)
+        return roe_from_states(s[0], s[1])
+
+    def chief(self, t: float) -> np.ndarray:
+        return state_to_nonsingular(self.states(t)[0])
+
+    def a_u(self, t: float) -> tuple[float, float]:
+        return self.chief_mean.a_m, float(mean_argument_of_latitude(self.states(t)[0]))
+
+    def model_at(self, t: float) -> RelativeOrbitModel:
+        c = self.chief_mean
+        u = float(mean_argument_of_latitude(self.states(t)[0]))
+        return RelativeOrbitModel(ChiefOrbit(c.a_m, c.e_x, c.e_y, c.i_rad, c.raan_rad, u), j2=self.j2,
+                                  da_rate_per_s=self.da_rate)
+
+    def impulse(self, t: float, spacecraft: int, dv_rtn: np.ndarray) -> None:
+        s = self.states(t).copy()
+        s[spacecraft] = apply_impulse_rtn(s[spacecraft], np.asarray(dv_rtn, float))
+        t0, old = self.chunks[-1]
+        self.chunks[-1] = (t0, old[: int(round(t - t0))])  # keep samples strictly before t
+        self._start(t, s)
+
+    def history(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        times = np.asarray(times, float)
+        starts = np.array([c[0] for c in self.chunks])
+        which = np.searchsorted(starts, times, side="right") - 1
+        pairs = np.empty((times.size, 2, 6))
+        for k, (t0, s) in enumerate(self.chunks):
+            sel = np.flatnonzero(which == k)
+            if sel.size:
+                idx = np.clip(np.round(times[sel] - t0).astype(int), 0, len(s) - 1)
+                pairs[sel] = s[idx]
+        return eci_to_rtn(pairs[:, 0], pairs[:, 1]), roe_from_states(pairs[:, 0], pairs[:, 1])
+
+
+def make_plant(kind: str, chief: ChiefOrbit, roe0: np.ndarray, ballistic: tuple[float, float],
+               j2: bool = True, drag: bool = True):
+    if kind == "roe":
+        return RoePlant(chief, roe0, ballistic, j2, drag)
+    if kind == "truth":
+        return TruthPlant(chief, roe0, ballistic, j2, drag)
+    raise ValueError(f"unknown dynamics {kind!r}")

@@ -1,0 +1,325 @@
+"""Simulation scenarios as data: YAML files validated like the spec (JSON Schema, then meaning).
+
+A scenario says where the formation starts (relative orbit, per-spacecraft bus, mode, role and
+regime), how long to run, the link, the GNC parameters, a timeline of injected faults and
+ground commands, and what must hold (``expect``). Errors raise :class:`SpecError` located at
+file:line:column with a fix hint. A counterexample written by ``visors-logic prove
+--save-counterexamples`` (``source: prove``) is also a scenario: it is replayed step by step
+(see replay.py) instead of simulated.
+
+Fault kinds (``what``), each on ``spacecraft`` dsc | osc | active | passive | both (active and
+passive are resolved from the initial roles), from ``at_s`` for ``duration_s`` (absent = to the
+end):
+
+=====================  =====================================================================
+isl_hw                 the member's ISL radio is dead (sends and receives nothing); with
+                       ``signature: overcurrent`` (default) its supply current reads 2 A, so
+                       FD diagnoses ISL HW Error; ``signature: none`` is a silent failure
+isl_outage             link blackout in both directions (no telemetry signature)
+fsw_assert             an FSW assert: the assert handler sends the shutdown notice, the app stops
+bus_exit_sudden        the bus leaves FRP without warning (``bus_event``, default bus_fault)
+bus_exit_warning       the ~5 min warning (``warning_s``, default 300) then the exit
+prop_hw                prop temperature 60 C (> 50 C for 1 min: Prop HW Error)
+prop_sw                the prop controller's heartbeat stops (cleared by a power cycle unless
+                       ``persistent: true``)
+nav_diverged           relative navigation not converged (sigma grows)
+planner_fail           guidance fails to produce a plan (planner_ok false)
+collision_risk_forced  the GNC-046 channel reads ``value`` s (default 3600) to a risk
+=====================  =====================================================================
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Optional
+
+from ..spec.errors import Collector, Location, SpecError
+from ..spec.yamlsource import Node, Seq, load_yaml
+
+FAULT_KINDS = ("isl_hw", "isl_outage", "fsw_assert", "bus_exit_sudden", "bus_exit_warning", "prop_hw",
+               "prop_sw", "nav_diverged", "planner_fail", "collision_risk_forced")
+WHO = ("dsc", "osc", "active", "passive", "both")
+GROUND_KINDS = ("mode", "regime", "role", "power_on", "bus", "commissioned")
+
+# [CONOPS] Table 4 delta-v budget per item [mm/s] and its contingency.
+DELTA_V_TABLE4 = {
+    "formation_acquisition": (1000.0, 0.50),
+    "standby_keeping_weeks": (110.0, 0.10),
+    "transfer": (300.0, 0.10),
+    "science_keeping_orbits": (8.14, 0.20),
+    "escape": (150.0, 0.10),
+    "standby_reacquisition": (300.0, 0.10),
+}
+
+_num = {"type": "number"}
+_member_state = {
+    "type": "object", "additionalProperties": False,
+    "properties": {"role": {"type": "string"}, "mode": {"type": "string"}, "regime": {"type": "string"},
+                   "bus": {"type": "string"}, "app_running": {"type": "boolean"},
+                   "transfer_target": {"type": "string"}, "epoch": {"type": "integer", "minimum": 0}},
+}
+_final = {
+    "type": "object", "additionalProperties": False,
+    "properties": {"role": {"type": "string"}, "mode": {"type": "string"}, "regime": {"type": "string"},
+                   "bus": {"type": "string"}, "app_running": {"type": "boolean"}},
+}
+_range = {"oneOf": [{"type": "integer", "minimum": 0},
+                    {"type": "object", "additionalProperties": False,
+                     "properties": {"min": {"type": "integer", "minimum": 0}, "max": {"type": "integer", "minimum": 0}}}]}
+
+SCHEMA: dict[str, Any] = {
+    "$schema": "https://json-schema.org/draft/2020-12/schema",
+    "title": "visors-logic simulation scenario",
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["kind", "name", "duration_s", "spacecraft"],
+    "properties": {
+        "kind": {"const": "scenario"},
+        "name": {"type": "string", "pattern": "^[a-z][a-z0-9_]*$"},
+        "description": {"type": "string"},
+        "cite": {"type": "string"},
+        "fmeca": {"type": "string"},
+        "spec": {"type": "string"},
+        "seed": {"type": "integer", "minimum": 0},
+        "duration_s": {"type": "number", "exclusiveMinimum": 0, "maximum": 30 * 86400},
+        "dynamics": {"enum": ["roe", "truth"]},
+        "record_step_s": {"type": "number", "exclusiveMinimum": 0},
+        "orbit": {"type": "object", "additionalProperties": False,
+                  "properties": {"altitude_km": {"type": "number", "minimum": 150, "maximum": 2000},
+                                 "inclination_deg": {"type": ["number", "null"]}, "eccentricity": _num,
+                                 "j2": {"type": "boolean"}, "drag": {"type": "boolean"}}},
+        "ballistic_m2_kg": {"type": "object", "additionalProperties": False,
+                            "properties": {"dsc": _num, "osc": _num}},
+        "formation": {"type": "object", "additionalProperties": False,
+                      "properties": {"relative_orbit": {"enum": ["standby", "science", "custom"]},
+                                     "angle_deg": _num,
+                                     "roe_m": {"type": "array", "items": _num, "minItems": 6, "maxItems": 6}}},
+        "spacecraft": {"type": "object", "additionalProperties": False, "required": ["dsc", "osc"],
+                       "properties": {"dsc": _member_state, "osc": _member_state}},
+        "link": {"type": "object", "additionalProperties": False,
+                 "properties": {"latency_s": {"type": "number", "minimum": 0},
+                                "loss_probability": {"type": "number", "minimum": 0, "maximum": 1}}},
+        "gnc": {"type": "object", "additionalProperties": False,
+                "properties": {k: _num for k in (
+                    "transfer_orbits", "science_orbits", "lead_s", "standby_deadband_m", "science_deadband_m",
+                    "standby_tolerance_m", "science_tolerance_m", "cam_safe_m", "cam_lead_s", "exec_scale",
+                    "exec_abs_m_s", "nav_sigma_m", "nav_growth_m_per_s", "nav_reconverge_s", "risk_period_s",
+                    "risk_grid_s")}},
+        "faults": {"type": "array", "items": {
+            "type": "object", "additionalProperties": False, "required": ["what", "spacecraft", "at_s"],
+            "properties": {"what": {"enum": list(FAULT_KINDS)}, "spacecraft": {"enum": list(WHO)},
+                           "at_s": {"type": "number", "minimum": 0},
+                           "duration_s": {"type": "number", "exclusiveMinimum": 0},
+                           "signature": {"enum": ["overcurrent", "none"]},
+                           "bus_event": {"enum": ["bus_fault", "low_battery"]},
+                           "warning_s": {"type": "number", "minimum": 0},
+                           "persistent": {"type": "boolean"}, "value": _num, "note": {"type": "string"}}}},
+        "ground": {"type": "array", "items": {
+            "type": "object", "additionalProperties": False, "required": ["at_s", "spacecraft", "kind"],
+            "properties": {"at_s": {"type": "number", "minimum": 0}, "spacecraft": {"enum": list(WHO)},
+                           "kind": {"enum": list(GROUND_KINDS)}, "name": {"type": "string"},
+                           "epoch": {"type": "integer", "minimum": 0}}}},
+        "expect": {"type": "object", "additionalProperties": False, "properties": {
+            "final": {"type": "object", "additionalProperties": False,
+                      "properties": {"dsc": _final, "osc": _final}},
+            "min_rn_separation_m": _num,
+            "final_min_rn_m": _num,
+            "never_both_active": {"type": "boolean"},
+            "never_both_maneuvering": {"type": "boolean"},
+            "cam_count": _range,
+            "role_switches": _range,
+            "delta_v_max_mm_s": {"type": "object", "additionalProperties": False,
+                                 "properties": {"dsc": _num, "osc": _num, "total": _num}},
+            "delta_v_budget": {"type": "object", "additionalProperties": False,
+                               "properties": {k: _num for k in DELTA_V_TABLE4}},
+            "events": {"type": "array", "items": {"type": "string"}},
+        }},
+        "outcome": {"type": "string"},
+    },
+}
+
+
+@dataclass
+class Fault:
+    what: str
+    spacecraft: str  # dsc | osc (expanded)
+    at_s: float
+    duration_s: Optional[float] = None
+    signature: str = "overcurrent"
+    bus_event: str = "bus_fault"
+    warning_s: float = 300.0
+    persistent: bool = False
+    value: float = 3600.0
+
+    @property
+    def end_s(self) -> float:
+        return math.inf if self.duration_s is None else self.at_s + self.duration_s
+
+
+@dataclass
+class Ground:
+    at_s: float
+    spacecraft: str
+    kind: str
+    name: str = ""
+    epoch: int = 0
+
+
+@dataclass
+class Scenario:
+    name: str
+    file: str
+    duration_s: float
+    spacecraft: dict
+    description: str = ""
+    outcome: str = ""
+    fmeca: str = ""
+    spec: Optional[str] = None
+    seed: int = 1
+    dynamics: str = "roe"
+    record_step_s: float = 10.0
+    orbit: dict = field(default_factory=dict)
+    ballistic: dict = field(default_factory=lambda: {"dsc": 0.0088, "osc": 0.0099})
+    formation: dict = field(default_factory=lambda: {"relative_orbit": "standby"})
+    link: dict = field(default_factory=dict)
+    gnc: dict = field(default_factory=dict)
+    faults: list = field(default_factory=list)
+    ground: list = field(default_factory=list)
+    expect: dict = field(default_factory=dict)
+    raw: Any = None
+
+
+def _resolve(who: str, roles: dict) -> list[str]:
+    if who == "both":
+        return ["dsc", "osc"]
+    if who in ("active", "passive"):
+        return [m for m in ("dsc", "osc") if roles.get(m) == who]
+    return [who]
+
+
+def read_document(path: Path) -> Node:
+    text = Path(path).read_text(encoding="utf-8")
+    data = load_yaml(text, str(path))
+    if not isinstance(data, Node):
+        raise SpecError(_diag(Location(str(path), 1, 1), "a scenario must be a YAML mapping",
+                              "start the file with 'kind: scenario'"))
+    return data
+
+
+def _diag(loc, msg, hint):
+    from ..spec.errors import Diagnostic
+    return [Diagnostic(loc, msg, hint)]
+
+
+def load_scenario(path: str | Path, spec=None) -> Scenario:
+    """Read, validate and build one scenario. ``spec`` (an ir.Spec) enables the checks of names
+    against the spec (modes, roles, regimes, triggers); without it they are skipped."""
+    from ..spec.load import _check_schema
+
+    path = Path(path)
+    data = read_document(path)
+    out = Collector()
+    if data.get("source") == "prove":
+        out.error(data.at("source"), "this is a prove counterexample, not a simulation scenario",
+                  "run it with replay (visors-logic sim replays it automatically)")
+        out.raise_if_any()
+    _check_schema(data, SCHEMA, out)
+    out.raise_if_any()
+    sc = Scenario(name=data["name"], file=str(path), duration_s=float(data["duration_s"]),
+                  spacecraft={k: dict(v) for k, v in data["spacecraft"].items()},
+                  description=data.get("description", ""), outcome=data.get("outcome", ""),
+                  fmeca=data.get("fmeca", ""), spec=data.get("spec"), seed=int(data.get("seed", 1)),
+                  dynamics=data.get("dynamics", "roe"), record_step_s=float(data.get("record_step_s", 10.0)),
+                  orbit=dict(data.get("orbit", {})), link=dict(data.get("link", {})), gnc=dict(data.get("gnc", {})),
+                  expect=data.get("expect", {}) or {}, raw=data)
+    if "ballistic_m2_kg" in data:
+        sc.ballistic.update(data["ballistic_m2_kg"])
+    if "formation" in data:
+        sc.formation = dict(data["formation"])
+    roles = {m: sc.spacecraft[m].get("role", "passive") for m in ("dsc", "osc")}
+    form = sc.formation
+    if form.get("relative_orbit") == "custom" and "roe_m" not in form:
+        out.error(data["formation"].at("relative_orbit"), "a custom relative orbit needs roe_m",
+                  "add 'roe_m: [da, dlambda, dex, dey, dix, diy]' in metres")
+    if "roe_m" in form and form.get("relative_orbit") != "custom":
+        out.error(data["formation"].key_at("roe_m"), "roe_m is used only with relative_orbit: custom",
+                  "set 'relative_orbit: custom' or remove roe_m")
+    for i, f in enumerate(data.get("faults", []) or []):
+        where = data["faults"].at(i)
+        members = _resolve(f["spacecraft"], roles)
+        if not members:
+            out.error(f.at("spacecraft"), f"no spacecraft has the initial role {f['spacecraft']!r}",
+                      "name the spacecraft (dsc or osc) or fix the initial roles")
+        if f["at_s"] > sc.duration_s:
+            out.error(f.at("at_s"), f"fault at {f['at_s']} s is after the end of the run ({sc.duration_s} s)",
+                      "move it earlier or lengthen duration_s")
+        if f["what"] == "isl_outage" and f["spacecraft"] != "both":
+            out.error(f.at("spacecraft"), "isl_outage is a blackout of the whole link",
+                      "write 'spacecraft: both' (for a one-sided failure use isl_hw)")
+        for m in members:
+            sc.faults.append(Fault(f["what"], m, float(f["at_s"]), f.get("duration_s"), f.get("signature", "overcurrent"),
+                                   f.get("bus_event", "bus_fault"), float(f.get("warning_s", 300.0)),
+                                   bool(f.get("persistent", False)), float(f.get("value", 3600.0))))
+            if f["what"] == "isl_outage":
+                break
+        del where
+    for i, g in enumerate(data.get("ground", []) or []):
+        if g["kind"] not in ("commissioned",) and "name" not in g:
+            out.error(data["ground"].at(i), f"a ground command of kind {g['kind']!r} needs a name",
+                      "add 'name: ...' (a trigger, role or subsystem)")
+            continue
+        for m in _resolve(g["spacecraft"], roles):
+            sc.ground.append(Ground(float(g["at_s"]), m, g["kind"], g.get("name", ""), int(g.get("epoch", 0))))
+    exp = sc.expect
+    if "delta_v_budget" in exp and "delta_v_max_mm_s" in exp:
+        out.error(exp.key_at("delta_v_max_mm_s"), "give either delta_v_budget or delta_v_max_mm_s",
+                  "keep one of the two")
+    if spec is not None:
+        _check_names(data, spec, out)
+    out.raise_if_any()
+    return sc
+
+
+def _check_names(data: Node, spec, out: Collector) -> None:
+    import difflib
+
+    def one_of(node: Node, key: str, options, what: str):
+        if key in node and node[key] not in options:
+            close = difflib.get_close_matches(str(node[key]), list(options), n=1)
+            hint = (f"did you mean {close[0]!r}? " if close else "") + f"use one of {', '.join(options)}"
+            out.error(node.at(key), f"unknown {what} {node[key]!r} (spec {spec.name!r})", hint)
+
+    buses = spec.bus.state_ids if hasattr(spec.bus, "state_ids") else tuple(s.id for s in spec.bus.states)
+    for m in ("dsc", "osc"):
+        st = data["spacecraft"][m]
+        one_of(st, "role", spec.role_ids, "role")
+        one_of(st, "mode", spec.mode_ids, "mode")
+        one_of(st, "regime", spec.regime_ids, "regime")
+        one_of(st, "bus", buses, "bus state")
+        one_of(st, "transfer_target", ("science", "standby"), "transfer target")
+    for m, fin in (data.get("expect", {}) or {}).get("final", {}).items():
+        one_of(fin, "role", spec.role_ids, "role")
+        one_of(fin, "mode", spec.mode_ids, "mode")
+        one_of(fin, "regime", spec.regime_ids, "regime")
+        one_of(fin, "bus", buses, "bus state")
+    names = {
+        "mode": tuple(t.id for t in spec.triggers if t.source == "ground"),
+        "regime": tuple(sorted({t.trigger for t in spec.regime_transitions if t.kind == "command"})),
+        "role": spec.role_ids,
+        "power_on": tuple(spec.fault_response.l1.subsystems),
+        "bus": tuple(sorted({t.trigger for t in spec.bus.transitions if t.kind == "command"})),
+    }
+    for g in data.get("ground", []) or []:
+        if g["kind"] in names:
+            one_of(g, "name", names[g["kind"]], f"{g['kind']} command")
+
+
+def is_counterexample(path: str | Path) -> bool:
+    data = read_document(Path(path))
+    return data.get("source") == "prove"
+
+
+def delta_v_budget_mm_s(items: dict) -> float:
+    """Sum of ConOps Table 4 allocations (with their contingency) for the given quantities."""
+    return sum(DELTA_V_TABLE4[k][0] * (1.0 + DELTA_V_TABLE4[k][1]) * float(v) for k, v in items.items())
