@@ -12,7 +12,9 @@ NAMES = {"l2.complete", "l2.deterministic", "l2.role_wellformed", "l2.congruent"
          "formation.never_both_active", "formation.never_both_maneuvering",
          "modes.safe_exit_by_command_or_escape", "modes.single_cam_per_episode",
          "modes.no_autonomous_in_ground_regime", "bus.no_autonomous_into_frp", "fr.one_level_per_call",
-         "fr.l3_preempts", "fr.power_cycle_bounded", "regimes.offnominal_roles"}
+         "fr.l3_preempts", "fr.power_cycle_bounded", "regimes.offnominal_roles",
+         "modes.cam_flown_when_needed", "modes.safe_response_executed", "modes.escape_returns_to_safe",
+         "modes.science_only_from_transfer", "fr.no_handover_without_link"}
 
 
 @pytest.fixture(scope="module")
@@ -99,3 +101,39 @@ def test_exit_codes(tmp_path, repo, capsys):
     assert main(["prove", str(tmp_path / "missing")]) == 2
     assert main(["prove", str(repo / "spec" / "visors"), "--only", "no.such.property"]) == 2
     assert "unknown property" in capsys.readouterr().err
+
+
+def mutated(tmp_path, repo, file, old, new):
+    spec = tmp_path / "m"
+    shutil.copytree(repo / "spec" / "visors", spec)
+    path = spec / file
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    return spec
+
+
+@pytest.mark.parametrize("file,old,new,prop", [
+    # A GNC event that leads into Escape is a second, uncounted CAM per episode.
+    ("modes.yaml", "  - id: arrive_science\n    from: transfer\n    to: science",
+     "  - id: arrive_science\n    from: transfer\n    to: escape", "modes.single_cam_per_episode"),
+    # Safe -> Escape on a Switch to Safe response: a CAM without any collision risk.
+    ("modes.yaml", "{id: escape_from_safe, from: safe, to: escape, trigger: fr_escape,",
+     "{id: escape_from_safe, from: safe, to: escape, trigger: fr_switch_to_safe,",
+     "modes.safe_exit_by_command_or_escape"),
+    # Revert to Standby that lands in Science: moving closer while handling a fault.
+    ("modes.yaml", "  - id: arrive_standby\n    from: transfer\n    to: standby",
+     "  - id: arrive_standby\n    from: transfer\n    to: science", "modes.science_only_from_transfer"),
+    # The L3 escape no longer reachable from Science: collision risk without a CAM.
+    ("modes.yaml", "{id: escape_from_science, from: science, to: escape,",
+     "{id: escape_from_science, from: science, to: safe,", "modes.cam_flown_when_needed"),
+    # Row 2 (link lost) hands over the role: principle 2.
+    ("fault_response.yaml", '{when: "10-----", if_active: no_switch,',
+     '{when: "10-----", if_active: send_switch,', "fr.no_handover_without_link"),
+])
+def test_unsafe_edits_are_caught(tmp_path, repo, capsys, file, old, new, prop):
+    spec = mutated(tmp_path, repo, file, old, new)
+    code = main(["prove", str(spec), "--only", prop, "--no-assumption-checks", "--format", "json"])
+    doc = json.loads(capsys.readouterr().out)
+    assert code == 1
+    assert doc["properties"][0]["status"] == "violated", doc["properties"][0]

@@ -381,7 +381,9 @@ class MemberEncoding:
         fr_regime = s["regime"]
         d = self.decide(statuses, s["role"], fr_regime, s["on"], s["cycles"], s["prio"], self.env(s, statuses))
         exe = ops.and_(run, ops.ne(d["level"], self.lvl(NONE)))
+        mode_before_fr = s["mode"]
         s, sent, sent_epoch = self._execute(s, d, exe, statuses)
+        mode_after_fr = s["mode"]
 
         # 5b. (2022) chief auto-switch after its buffer
         flag_sent, flag_epoch = ops.false, s["epoch"]
@@ -390,14 +392,29 @@ class MemberEncoding:
 
         # 6. GNC event
         for ev in self.d.events[1:]:
+            before = s["mode"]
             s, _ = self.fire(s, ev, "autonomous",
                              ops.and_(up, ops.eq(inp["event"], ops.enum(self.d.events, ev))), statuses)
+            s = self._count_escape(s, before)
 
         send_valid = ops.or_(notice, sent, flag_sent)
         send_epoch = ops.ite(notice, notice_epoch, ops.ite(sent, sent_epoch, flag_epoch))
         send_flag = ops.and_(flag_sent, ops.not_(notice), ops.not_(sent))
         return s, {"send": (send_valid, send_epoch, send_flag), "decision": d, "fr_ran": run,
-                   "executed": exe, "stopping": stopping, "fr_regime": fr_regime}
+                   "executed": exe, "stopping": stopping, "fr_regime": fr_regime,
+                   "mode_before_fr": mode_before_fr, "mode_after_fr": mode_after_fr}
+
+    def _count_escape(self, s: State, before) -> State:
+        """Ghost counter of autonomous CAMs: every entry into Escape that no ground command
+        made (ground commands are applied in phase 3; this is called after later phases)."""
+        if "escape" not in self.d.modes:
+            return s
+        ops = self.ops
+        escape = self.mode_c("escape")
+        entered = ops.and_(ops.ne(before, escape), ops.eq(s["mode"], escape))
+        s = dict(s)
+        s["cams"] = ops.ite(entered, ops.add(s["cams"], ops.int(1)), s["cams"])
+        return s
 
     def _auto_switch(self, s: State, inp, up, statuses):
         ops = self.ops
@@ -416,9 +433,7 @@ class MemberEncoding:
         s, _ = self.fire(s, MODE_RESPONSE_TRIGGER["escape"], "autonomous", go, statuses)
         refused = ops.and_(go, ops.eq(s["mode"], before))
         s, _ = self.fire(s, MODE_RESPONSE_TRIGGER["switch_to_safe"], "autonomous", refused, statuses)
-        if "escape" in self.d.modes:
-            entered = ops.and_(go, ops.ne(before, self.mode_c("escape")), ops.eq(s["mode"], self.mode_c("escape")))
-            s["cams"] = ops.ite(entered, ops.add(s["cams"], ops.int(1)), s["cams"])
+        s = self._count_escape(s, before)
         s = self.regime_fire(s, "fault_response", go)
         return s, go, epoch
 
@@ -488,9 +503,7 @@ class MemberEncoding:
                              ops.and_(exe, ops.eq(d["mode_resp"], self.mresp(response))), statuses)
         refused = ops.and_(exe, ops.eq(d["mode_resp"], self.mresp("escape")), ops.eq(s["mode"], before))
         s, _ = self.fire(s, MODE_RESPONSE_TRIGGER["switch_to_safe"], "autonomous", refused, statuses)
-        entered_escape = ops.and_(exe, ops.ne(before, self.mode_c("escape")) if "escape" in self.d.modes else ops.false,
-                                  ops.eq(s["mode"], self.mode_c("escape")) if "escape" in self.d.modes else ops.false)
-        s["cams"] = ops.ite(entered_escape, ops.add(s["cams"], ops.int(1)), s["cams"])
+        s = self._count_escape(s, before)
         s = self.regime_fire(s, "fault_response", exe)
         s["prio"] = ops.ite(exe, ops.max_(s["prio"], d["prio"]), s["prio"])
         return s, send, sent_epoch

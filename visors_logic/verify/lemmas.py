@@ -57,6 +57,8 @@ def candidates(model: FormationModel) -> dict[str, Pred]:
             if v.type.kind == "bool":
                 out[f"m{x}.cam_implies_{v.id}"] = (
                     lambda M, f, m=m, v=v: z3.Implies(m(f)["cams"] >= 1, m(f)["vars"][v.id] == True))  # noqa: E712
+                out[f"m{x}.{v.id}_implies_cam"] = (
+                    lambda M, f, m=m, v=v: z3.Implies(m(f)["vars"][v.id] == True, m(f)["cams"] >= 1))  # noqa: E712
         for i, sub in enumerate(enc.d.subsystems):
             out[f"m{x}.cycles_{sub}_bounded"] = (
                 lambda M, f, m=m, i=i: z3.And(m(f)["cycles"][i] >= 0, m(f)["cycles"][i] <= fr.l1.power_cycle_limit))

@@ -69,14 +69,96 @@ def _no_ground_cmd(M, f, x):
     return f.inputs[x]["ground"] == M.ops.enum(M.d.ground, NONE)
 
 
+def _risk(M: FormationModel, f: Frame, x: int):
+    return f.inputs[x]["statuses"][M.spec.fault_response.l3.status]
+
+
 def _safe_exit(M: FormationModel, f: Frame, g: Frame, outs):
+    """Safe is left only by ground command, or to Escape on a collision risk."""
     enc = M.enc
     safe, escape = enc.mode_c("safe"), enc.mode_c("escape")
     parts = []
     for x in MEMBERS:
         m, n = f.members[x], g.members[x]
         left = z3.And(m["mode"] == safe, _no_ground_cmd(M, f, x))
-        parts.append(z3.Implies(left, z3.Or(n["mode"] == safe, n["mode"] == escape)))
+        parts.append(z3.Implies(left, z3.Or(n["mode"] == safe, z3.And(n["mode"] == escape, _risk(M, f, x)))))
+    return z3.And(*parts)
+
+
+def _nominal_or_safe(M: FormationModel, mode):
+    modes = [m.id for m in M.spec.modes if m.nominal] + ["safe"]
+    return M.enc.is_one_of(mode, modes, M.enc.mode_c)
+
+
+def _cam_flown_when_needed(M: FormationModel, f: Frame, g: Frame, outs):
+    """An executed L3 escape response makes an active member fly the CAM (enter Escape) from a
+    nominal mode or Safe, unless it already flew one in this episode."""
+    enc = M.enc
+    parts = []
+    for x in MEMBERS:
+        o, d = outs[x], outs[x]["decision"]
+        asked = z3.And(o["executed"], d["level"] == enc.lvl("L3"), d["mode_resp"] == enc.mresp("escape"),
+                       _nominal_or_safe(M, o["mode_before_fr"]), f.members[x]["cams"] == 0)
+        parts.append(z3.Implies(asked, o["mode_after_fr"] == enc.mode_c("escape")))
+    return z3.And(*parts)
+
+
+def _safe_response_executed(M: FormationModel, f: Frame, g: Frame, outs):
+    """An executed Switch to Safe takes a member in a nominal mode to Safe."""
+    enc = M.enc
+    nominal = [m.id for m in M.spec.modes if m.nominal]
+    parts = []
+    for x in MEMBERS:
+        o, d = outs[x], outs[x]["decision"]
+        asked = z3.And(o["executed"], d["mode_resp"] == enc.mresp("switch_to_safe"),
+                       enc.is_one_of(o["mode_before_fr"], nominal, enc.mode_c))
+        parts.append(z3.Implies(asked, o["mode_after_fr"] == enc.mode_c("safe")))
+    return z3.And(*parts)
+
+
+def _escape_returns_to_safe(M: FormationModel, f: Frame, g: Frame, outs):
+    """When the CAM is complete an autonomous member in Escape returns to Safe."""
+    enc = M.enc
+    done = M.ops.enum(M.d.events, "cam_complete") if "cam_complete" in M.d.events else None
+    if done is None:
+        return z3.BoolVal(True)
+    parts = []
+    for x in MEMBERS:
+        m, n = f.members[x], g.members[x]
+        asked = z3.And(m["mode"] == enc.mode_c("escape"), f.inputs[x]["event"] == done,
+                       _no_ground_cmd(M, f, x), enc.autonomous(m), n["app"])
+        parts.append(z3.Implies(asked, n["mode"] == enc.mode_c("safe")))
+    return z3.And(*parts)
+
+
+def _science_only_from_transfer(M: FormationModel, f: Frame, g: Frame, outs):
+    """Without a ground command, Science (the closest formation) is entered only from Transfer
+    in the autonomous nominal regime: never while the formation handles a fault."""
+    enc = M.enc
+    nominal = [t.source for t in M.spec.regime_transitions if t.trigger == "fault_response"]
+    science, transfer = enc.mode_c("science"), enc.mode_c("transfer")
+    parts = []
+    for x in MEMBERS:
+        m, n = f.members[x], g.members[x]
+        entered = z3.And(m["mode"] != science, n["mode"] == science, _no_ground_cmd(M, f, x))
+        parts.append(z3.Implies(entered, z3.And(m["mode"] == transfer, M.in_regimes(m, nominal),
+                                                n["regime"] == m["regime"])))
+    return z3.And(*parts)
+
+
+def _no_handover_without_link(M: FormationModel, f: Frame, g: Frame, outs):
+    """Principle 2: a running member switches roles only while it hears the remote (the link
+    inputs of the L2 table all working). The dying app's delegation (row 1) is the exception
+    principle 5 allows, and goes through the shutdown notice, not this FR execution."""
+    enc = M.enc
+    from .tables import L2Checker
+    mirror = L2Checker.mirror_map_of(M.spec.fault_response.l2.inputs)
+    link = [n for n, m in mirror.items() if n == m]
+    parts = []
+    for x in MEMBERS:
+        o, d = outs[x], outs[x]["decision"]
+        switched = z3.And(o["executed"], d["role_resp"] == enc.rresp("send_switch"))
+        parts.append(z3.Implies(switched, z3.And(*[f.inputs[x]["statuses"][n] for n in link])))
     return z3.And(*parts)
 
 
@@ -183,8 +265,29 @@ PROPERTIES: tuple[Property, ...] = (
              "no subsystem is power cycled more than the limit in an episode",
              "[FM] 'a subsystem is never power cycled more than a few times'", invariant=_power_cycles),
     Property("modes.safe_exit_by_command_or_escape", "step",
-             "without a ground command, a member in Safe stays in Safe or goes to Escape",
+             "without a ground command, a member in Safe stays in Safe or goes to Escape on a collision risk",
              "[CONOPS] 'The spacecraft cannot exit Safe mode without a ground command'", step=_safe_exit),
+    Property("modes.cam_flown_when_needed", "step",
+             "an executed L3 escape makes the active member enter Escape from a nominal mode or Safe, "
+             "unless it already flew a CAM this episode",
+             "[FM] 'recommending a CAM and switch to Escape mode if an imminent collision ... is detected'",
+             step=_cam_flown_when_needed),
+    Property("modes.safe_response_executed", "step",
+             "an executed Switch to Safe takes a member in a nominal mode to Safe",
+             "[CONOPS] 'the payload entering Safe mode from any of the nominal payload mission modes'",
+             step=_safe_response_executed),
+    Property("modes.escape_returns_to_safe", "step",
+             "an autonomous member in Escape returns to Safe when the CAM is complete",
+             "[CONOPS] 'Once the GNC algorithm specifies that the maneuver is complete, the spacecraft "
+             "will transition back to Safe mode'", step=_escape_returns_to_safe),
+    Property("modes.science_only_from_transfer", "step",
+             "without a ground command, Science is entered only from Transfer in the autonomous nominal regime",
+             "[CONOPS] 'After the last maneuver of the transfer is completed ... enter Science mode'; "
+             "[FM] off-nominal responses safe the formation", step=_science_only_from_transfer),
+    Property("fr.no_handover_without_link", "step",
+             "a running member hands over its role only while the link inputs read working",
+             "[FM] Table 2 principle 2: without remote SOH 'it cannot execute any formation level responses'",
+             step=_no_handover_without_link),
     Property("modes.no_autonomous_in_ground_regime", "step",
              "in the ground-controlled regime nothing changes mode, role, regime or mode variables but the ground",
              "[FM] Operating Regimes: 'autonomous transitions between them are prohibited'",

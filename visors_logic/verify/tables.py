@@ -86,17 +86,21 @@ class L2Checker:
             return TableVerdict(False, w, f"{bad} on input {w['inputs']}")
         return TableVerdict(True)
 
-    def mirror_map(self) -> dict[str, str]:
+    @staticmethod
+    def mirror_map_of(inputs) -> dict[str, str]:
         """Each input's counterpart in the remote's view: *_local <-> *_remote; others shared."""
         out = {}
-        for n in self.inputs:
-            if n.endswith("_local") and n[:-6] + "_remote" in self.inputs:
+        for n in inputs:
+            if n.endswith("_local") and n[:-6] + "_remote" in inputs:
                 out[n] = n[:-6] + "_remote"
-            elif n.endswith("_remote") and n[:-7] + "_local" in self.inputs:
+            elif n.endswith("_remote") and n[:-7] + "_local" in inputs:
                 out[n] = n[:-7] + "_local"
             else:
                 out[n] = n
         return out
+
+    def mirror_map(self) -> dict[str, str]:
+        return self.mirror_map_of(self.inputs)
 
     def congruent(self) -> TableVerdict:
         """Mirrored views give paired role responses and equal mode responses.
