@@ -81,6 +81,8 @@ def _parser() -> argparse.ArgumentParser:
     register_prove(sub)
     from .sim.command import register as register_sim
     register_sim(sub)
+    from .fuzz.command import register as register_fuzz
+    register_fuzz(sub)
     from .codegen.command import register as register_generate
     register_generate(sub)
 

@@ -316,8 +316,9 @@ def _check_names(data: Node, spec, out: Collector) -> None:
 
 
 def is_counterexample(path: str | Path) -> bool:
+    """A step-by-step trace saved by ``prove --save-counterexamples`` or ``fuzz --save``."""
     data = read_document(Path(path))
-    return data.get("source") == "prove"
+    return data.get("source") in ("prove", "fuzz")
 
 
 def delta_v_budget_mm_s(items: dict) -> float:

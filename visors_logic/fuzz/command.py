@@ -1,0 +1,93 @@
+"""``visors-logic fuzz``: drive two runtime agents over a faulty ISL and check the properties."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+EXIT_OK, EXIT_FAILED, EXIT_INVALID = 0, 1, 2
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "fuzz", help="fuzz two runtime agents over a faulty link against the named properties "
+                     "(exit 0 none violated, 1 violated, 2 invalid)")
+    p.add_argument("spec_dir", type=Path)
+    p.add_argument("--examples", type=int, default=200, metavar="N", help="runs to try (default 200)")
+    p.add_argument("--steps", type=int, default=50, metavar="N",
+                   help="rules per run; one rule may tick up to 301 s (default 50)")
+    p.add_argument("--seed", type=int, help="seed for a repeatable campaign (default: random, reported)")
+    p.add_argument("--only", nargs="+", metavar="NAME",
+                   help="check only these properties (a prefix such as 'formation' selects a group)")
+    p.add_argument("--drop-assumption", action="append", default=[], metavar="NAME",
+                   help="do not enforce this environment assumption (repeatable)")
+    p.add_argument("--role-bound", type=int, default=2, metavar="N",
+                   help="role messages each ISL direction holds (default 2, as prove --bound)")
+    p.add_argument("--shrink-time", type=float, default=20.0, metavar="S",
+                   help="seconds to spend shrinking a failure (default 20)")
+    p.add_argument("--save", type=Path, metavar="FILE", help="write a violation's trace as a scenario YAML")
+    p.add_argument("--json", action="store_true", help="print a JSON report")
+    p.add_argument("--list", action="store_true", help="list the properties and assumptions and exit")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..cli import UsageError
+    from ..spec.load import load_spec
+
+    spec = load_spec(args.spec_dir)
+    try:
+        import hypothesis  # noqa: F401
+    except ImportError:
+        raise UsageError("visors-logic fuzz needs hypothesis: pip install 'hypothesis>=6.100'") from None
+    from ..runtime.step import RuntimeBuildError
+    from . import assumptions as A
+    from . import report
+    from .harness import FuzzSetupError
+    from .properties import PROPERTIES
+    from .runner import FuzzOptions, resolve, run_fuzz
+
+    if args.list:
+        for prop in PROPERTIES:
+            print(f"{prop.name:40} {prop.kind:9} {prop.text}")
+        print("droppable assumptions: " + ", ".join(A.droppable(spec)))
+        return EXIT_OK
+    if args.examples < 1 or args.steps < 1 or args.role_bound < 1 or args.shrink_time < 0:
+        raise UsageError("--examples, --steps and --role-bound must be >= 1, --shrink-time >= 0")
+    opts = FuzzOptions(examples=args.examples, steps=args.steps, seed=args.seed, only=args.only,
+                       drop=tuple(args.drop_assumption), role_bound=args.role_bound,
+                       shrink_seconds=args.shrink_time)
+    try:
+        resolve(spec, opts)
+    except KeyError as exc:
+        name = exc.args[0]
+        if any(p.name == name or p.name.startswith(name.rstrip("*.") + ".") for p in PROPERTIES):
+            raise
+        if name in (args.only or []):
+            names = ", ".join(p.name for p in PROPERTIES)
+            raise UsageError(f"unknown property {name!r}; the fuzzer checks: {names}") from None
+        declared = [a.id for a in spec.assumptions]
+        why = "is not enforced by the fuzzer" if name in declared else "is not an assumption of this spec"
+        raise UsageError(f"assumption {name!r} {why}; droppable: "
+                         f"{', '.join(A.droppable(spec)) or 'none'}") from None
+
+    tty = sys.stderr.isatty()
+
+    def progress(msg: str) -> None:
+        sys.stderr.write("\r\033[K" + msg)
+        sys.stderr.flush()
+
+    try:
+        result = run_fuzz(spec, opts, str(args.spec_dir), progress if tty else None)
+    except (FuzzSetupError, RuntimeBuildError) as exc:
+        raise UsageError(str(exc)) from None
+    if tty:
+        sys.stderr.write("\r\033[K")
+        sys.stderr.flush()
+    if args.save and not result.passed and result.trace:
+        import yaml
+
+        args.save.parent.mkdir(parents=True, exist_ok=True)
+        args.save.write_text(yaml.safe_dump(report.scenario(result), sort_keys=False), encoding="utf-8")
+        print(f"counterexample scenario: {args.save}", file=sys.stderr)
+    print(report.to_json(result) if args.json else report.to_text(result))
+    return EXIT_OK if result.passed else EXIT_FAILED

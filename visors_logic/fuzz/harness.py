@@ -1,0 +1,431 @@
+"""The fuzzing world: two runtime :class:`~visors_logic.Agent` s, a clock and a faulty ISL.
+
+This drives the real code (``Agent.tick``, the same object a flight simulation imports), not the
+Z3 model. One :meth:`World.tick` is one FD cycle of both members:
+
+1. each direction of the link hands its receiver what its current *behaviour* lets through;
+2. each member ticks with its telemetry writes, received messages, at most one ground command,
+   at most one GNC event, at most one autonomous bus event and an optional bus warning (the
+   inputs the formation model of :mod:`visors_logic.verify.formation` has per step);
+3. the messages each member sent go onto its outgoing link;
+4. the named properties are checked on the transition and on the new formation state.
+
+**The link** (one :class:`Link` per direction) has a behaviour that persists until changed:
+``deliver`` (everything in flight, in order), ``drop`` (everything in flight is lost), ``delay``
+(nothing is delivered, everything stays), ``duplicate`` (everything is delivered and kept for
+one more delivery) and ``reorder`` (everything is delivered in reverse order). The link is
+bounded like the formation model's channel slots: at most ``role_bound`` control messages
+(role-switch commands, delegating shutdown notices, role-switch flags) per direction - one sent
+into a full link is lost - and at most ``other_bound`` other messages (state of health, plain
+shutdown notices), where the oldest gives way.
+
+**Observation.** To check the properties with exactly the meaning of
+:mod:`visors_logic.verify.properties` the world records, per member and tick, the FR call
+(``Runtime.responder.decide``: the statuses and the regime it saw) and the mode-machine firings
+(``Runtime.modes.fire``) by wrapping those two methods on the world's own ``Runtime`` instance;
+nothing in the runtime is changed.
+"""
+from __future__ import annotations
+
+import copy
+import inspect
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+from ..runtime.agent import Agent
+from ..runtime import messages as _messages
+from ..runtime.messages import Message, RoleSwitchCommand, ShutdownNotice, StateOfHealth, carries_role
+from ..runtime.state import AgentState, GroundCommand, StepOutputs
+from ..runtime.step import APP_STATUS, MODE_RESPONSE_TRIGGER, Runtime
+from ..spec import ir
+
+BEHAVIOURS = ("deliver", "drop", "delay", "duplicate", "reorder")
+DEFAULT_ROLE_BOUND = 2
+DEFAULT_OTHER_BOUND = 4
+
+
+class FuzzSetupError(ValueError):
+    """The spec cannot be fuzzed (e.g. it does not declare two spacecraft)."""
+
+
+# ---------------------------------------------------------------- ground command names
+
+def ground_name(cmd: GroundCommand) -> str:
+    """The formation model's name of a ground command (``mode__cmd_start_campaign``, ...)."""
+    return "commissioned" if cmd.kind == "commissioned" else f"{cmd.kind}__{cmd.name}"
+
+
+def parse_ground(name: str, epoch: int = 0) -> GroundCommand:
+    if name == "commissioned":
+        return GroundCommand("commissioned")
+    kind, sep, rest = name.partition("__")
+    if not sep:
+        raise ValueError(f"bad ground command {name!r}")
+    return GroundCommand(kind, rest, epoch if kind == "role" else 0)
+
+
+_FLAG = getattr(_messages, "RoleSwitchFlag", None)  # the 2022 variant's self-promotion broadcast
+
+
+def is_control(message: Message) -> bool:
+    """A message that can change the receiver's role (the formation model's channel slots):
+    a role-switch command, a delegating shutdown notice, or a role-switch flag."""
+    return carries_role(message) or (_FLAG is not None and isinstance(message, _FLAG))
+
+
+def describe(message: Message) -> str:
+    if isinstance(message, RoleSwitchCommand):
+        return f"role_switch#{message.seq}@e{message.epoch}"
+    if isinstance(message, ShutdownNotice):
+        return f"shutdown{'+delegate' if message.delegate else ''}#{message.seq}@e{message.epoch}"
+    if isinstance(message, StateOfHealth):
+        return f"soh#{message.seq}"
+    if _FLAG is not None and isinstance(message, _FLAG):
+        return f"switch_flag#{message.seq}@e{message.epoch}"
+    return type(message).__name__
+
+
+# ---------------------------------------------------------------- the link
+
+class Link:
+    """One direction of the ISL: a bounded queue and a behaviour."""
+
+    def __init__(self, role_bound: Optional[int] = DEFAULT_ROLE_BOUND,
+                 other_bound: Optional[int] = DEFAULT_OTHER_BOUND):
+        self.role_bound = role_bound
+        self.other_bound = other_bound
+        self.behaviour = "deliver"
+        self.items: list[list] = []  # [message, redeliveries left]
+        self.lost = 0
+
+    def push(self, message: Message) -> None:
+        role = is_control(message)
+        same = [e for e in self.items if is_control(e[0]) == role]
+        bound = self.role_bound if role else self.other_bound
+        if bound is not None and len(same) >= bound:
+            if role:
+                self.lost += 1  # sent into a full link: lost (as in the formation model)
+                return
+            self.items.remove(same[0])
+            self.lost += 1
+        self.items.append([message, 1])
+
+    def transfer(self) -> list[Message]:
+        """What the receiver gets this tick; the queue keeps what the behaviour keeps."""
+        b = self.behaviour
+        msgs = [m for m, _ in self.items]
+        if b == "deliver":
+            self.items = []
+            return msgs
+        if b == "drop":
+            self.lost += len(msgs)
+            self.items = []
+            return []
+        if b == "delay":
+            return []
+        if b == "duplicate":
+            self.items = [[m, n - 1] for m, n in self.items if n > 0]
+            return msgs
+        if b == "reorder":
+            self.items = []
+            return msgs[::-1]
+        raise ValueError(f"unknown link behaviour {b!r}")
+
+    def role_messages(self) -> list[Message]:
+        """The control messages in flight (see :func:`is_control`)."""
+        return [m for m, _ in self.items if is_control(m)]
+
+
+# ---------------------------------------------------------------- instrumentation
+
+class Recorder:
+    """Wraps ``responder.decide`` and ``modes.fire`` of one Runtime instance to record calls."""
+
+    def __init__(self, runtime: Runtime):
+        self.decides: list[tuple[dict, Any]] = []
+        self.fires: list[tuple[dict, Any]] = []
+        responder, modes = runtime.responder, runtime.modes
+        decide, fire = responder.decide, modes.fire
+        decide_sig, fire_sig = inspect.signature(decide), inspect.signature(fire)
+
+        def recording_decide(*args, **kwargs):
+            result = decide(*args, **kwargs)
+            self.decides.append((dict(decide_sig.bind(*args, **kwargs).arguments), result))
+            return result
+
+        def recording_fire(*args, **kwargs):
+            result = fire(*args, **kwargs)
+            self.fires.append((dict(fire_sig.bind(*args, **kwargs).arguments), result))
+            return result
+
+        responder.decide = recording_decide
+        modes.fire = recording_fire
+
+    def clear(self) -> None:
+        self.decides = []
+        self.fires = []
+
+
+# ---------------------------------------------------------------- one tick of one member
+
+@dataclass
+class Pending:
+    """The inputs queued for a member's next tick."""
+
+    ground: Optional[GroundCommand] = None
+    event: Optional[str] = None
+    bus_event: Optional[str] = None
+    bus_warning: bool = False
+    telemetry: dict = field(default_factory=dict)
+
+
+@dataclass
+class Observation:
+    """What one member did in one tick (what the step properties read)."""
+
+    id: str
+    step: int
+    before: AgentState
+    after: AgentState
+    inputs: Pending
+    inbox: tuple
+    out: StepOutputs
+    fr_call: Optional[dict]  # the arguments of the FR call (statuses, role, regime, ...), or None
+    fires: list               # [(arguments, (mode, variables, transition taken or None))]
+    cams_before: int
+    cams_after: int
+    statuses: dict
+
+
+class RuntimeCrash(Exception):
+    """``Agent.tick`` raised: a runtime bug (reported like a property violation)."""
+
+    def __init__(self, member: str, step: int, exc: BaseException):
+        self.member, self.step, self.exc = member, step, exc
+        super().__init__(f"Agent.tick of {member} raised at step {step}: {type(exc).__name__}: {exc}")
+
+
+# ---------------------------------------------------------------- the world
+
+class World:
+    """Two agents of one spec over a faulty link, stepped at the FD rate."""
+
+    def __init__(self, spec: ir.Spec, *, role_bound: Optional[int] = DEFAULT_ROLE_BOUND,
+                 other_bound: Optional[int] = DEFAULT_OTHER_BOUND, checker=None):
+        if len(spec.spacecraft) < 2:
+            raise FuzzSetupError(f"spec {spec.name!r} declares {len(spec.spacecraft)} spacecraft; "
+                                 "the formation fuzzer needs two")
+        self.spec = spec
+        self.runtime = Runtime(spec)
+        self.recorder = Recorder(self.runtime)
+        self.ids: tuple[str, str] = (spec.spacecraft[0].id, spec.spacecraft[1].id)
+        self.agents = {x: Agent(self.runtime, x) for x in self.ids}
+        self.links = {x: Link(role_bound, other_bound) for x in self.ids}  # links[x]: from x
+        self.role_bound, self.other_bound = role_bound, other_bound
+        self.period = spec.fd_period_s
+        self.step = 0
+        self.pending = {x: Pending() for x in self.ids}
+        self.cams = {x: 0 for x in self.ids}
+        self._reset_next = {x: {} for x in self.ids}  # momentary channels back to nominal
+        # Control messages sent towards each member and not yet delivered, in sending order: the
+        # in-flight list of a prove counterexample's ``delivered: [k]`` (sim replay).
+        self._undelivered: dict[str, list] = {x: [] for x in self.ids}
+        self.nominal = {c.id: c.nominal for c in spec.channels}
+        self.momentary = frozenset(
+            c.channel for m in spec.monitors if m.status == APP_STATUS for c in m.conditions if c.channel)
+        self.steps: list[list] = []  # per tick: [step, snapshot before, per-member inputs/outputs]
+        self.checker = checker
+        self.violations: list = []
+        self.ground_regimes = frozenset(r.id for r in spec.regimes if not r.autonomous_transitions)
+        self.escape_mode = "escape" if "escape" in spec.mode else None
+        self.fr_triggers = frozenset(MODE_RESPONSE_TRIGGER.values())
+        self.ticks = 0
+        self.crashed = False
+
+    # -- helpers
+    def other(self, x: str) -> str:
+        return self.ids[1] if x == self.ids[0] else self.ids[0]
+
+    def state(self, x: str) -> AgentState:
+        return self.agents[x].state
+
+    def in_flight_role_messages(self) -> list[tuple[str, Message]]:
+        """(receiver, message) for every control message (see :func:`is_control`) on either link."""
+        return [(self.other(x), m) for x in self.ids for m in self.links[x].role_messages()]
+
+    def max_epoch(self) -> int:
+        epochs = [self.state(x).epoch for x in self.ids]
+        epochs += [m.epoch for _, m in self.in_flight_role_messages()]
+        return max(epochs)
+
+    # -- queueing inputs for the next tick
+    def queue_ground(self, x: str, cmd: GroundCommand) -> None:
+        if self.pending[x].ground is not None:
+            raise ValueError(f"{x} already has a ground command this tick")
+        self.pending[x].ground = cmd
+
+    def queue_event(self, x: str, event: str) -> None:
+        self.pending[x].event = event
+
+    def queue_bus(self, x: str, bus_event: Optional[str] = None, warning: bool = False) -> None:
+        if bus_event:
+            self.pending[x].bus_event = bus_event
+        if warning:
+            self.pending[x].bus_warning = True
+
+    def queue_telemetry(self, x: str, channel: str, value) -> None:
+        self.pending[x].telemetry[channel] = value
+
+    def set_link(self, sender: str, behaviour: str) -> None:
+        if behaviour not in BEHAVIOURS:
+            raise ValueError(f"unknown link behaviour {behaviour!r}")
+        self.links[sender].behaviour = behaviour
+
+    # -- snapshots (the counterexample format of visors_logic.verify.trace). Each tick stores
+    # only references (states and messages are immutable); dicts are built by trace().
+    def _snapshot(self) -> tuple:
+        states = tuple(self.state(x) for x in self.ids)
+        cams = tuple(self.cams[x] for x in self.ids)
+        links = tuple((self.links[x].behaviour, tuple(self.links[x].role_messages()),
+                       len(self.links[x].items)) for x in self.ids)
+        return states, cams, links
+
+    def _member_row(self, x: str, s: AgentState, cams: int) -> dict:
+        return {"id": x, "bus": s.bus, "app_running": s.app_running, "mode": s.mode, "role": s.role,
+                "regime": s.regime, "epoch": s.epoch, "cams": cams,
+                "variables": {v.id: val for v, val in zip(self.spec.variables, s.variables)},
+                "power_cycles": list(s.power_cycles), "subsystem_on": list(s.subsystem_on)}
+
+    def _rows(self, step: int, snapshot: tuple) -> dict:
+        states, cams, links = snapshot
+        return {"step": step, "t": step * self.period,
+                "members": [self._member_row(x, s, c) for x, s, c in zip(self.ids, states, cams)],
+                "links": [{"from": x, "to": self.other(x), "behaviour": behaviour,
+                           "in_flight": [{"message": describe(m), "epoch": m.epoch} for m in roles],
+                           "other_in_flight": total - len(roles)}
+                          for x, (behaviour, roles, total) in zip(self.ids, links)]}
+
+    # -- the tick
+    def tick(self) -> list:
+        """One FD cycle of both members; returns the property violations it produced."""
+        step = self.step
+        t = step * self.period
+        raw = [step, self._snapshot(), []]
+        inboxes = {self.other(x): tuple(self.links[x].transfer()) for x in self.ids}
+        link_in = {self.other(x): self.links[x].behaviour for x in self.ids}
+        observations = {}
+        outs = {}
+        for x in self.ids:
+            p = self.pending[x]
+            writes = dict(self._reset_next[x])
+            writes.update(p.telemetry)
+            self._reset_next[x] = {ch: self.nominal[ch] for ch, v in writes.items()
+                                   if ch in self.momentary and v != self.nominal[ch]}
+            agent = self.agents[x]
+            before = agent.state
+            statuses_before = agent.statuses
+            waiting = self._undelivered[x]
+            got = [m for m in inboxes[x] if is_control(m)]
+            delivered = [k for k, q in enumerate(waiting) if any(q is m for m in got)]
+            if delivered:
+                self._undelivered[x] = [q for k, q in enumerate(waiting) if k not in delivered]
+            self.recorder.clear()
+            try:
+                out = agent.tick(t, writes or None, inboxes[x], (p.event,) if p.event else (),
+                                 (p.ground,) if p.ground else (), p.bus_event, p.bus_warning)
+            except Exception as exc:  # a runtime bug: report it with the trace so far
+                raw[2].append((x, p, writes, link_in[x], inboxes[x], StepOutputs(), {}, False, delivered))
+                self.steps.append(raw)
+                self.crashed = True
+                crash = RuntimeCrash(x, step, exc)
+                crash.world = self
+                raise crash from exc
+            fr_call = None
+            if out.decision is not None and self.recorder.decides:
+                args, result = self.recorder.decides[-1]
+                if result is out.decision:
+                    fr_call = args
+            cams_before = self.cams[x]
+            cams = cams_before
+            if agent.state.regime in self.ground_regimes and before.regime not in self.ground_regimes:
+                cams = 0  # an episode ends on entry into the ground-controlled regime
+            if self.escape_mode:
+                for args, (_, _, taken) in self.recorder.fires:
+                    if (taken is not None and args.get("trigger") in self.fr_triggers
+                            and taken.target == self.escape_mode and taken.source != self.escape_mode):
+                        cams += 1
+            self.cams[x] = cams
+            statuses = agent.statuses
+            # A quiet tick (same state object, no FR call, same CAM count) cannot violate a
+            # property that held before: the checks below skip it.
+            if not (agent.state is before and out.decision is None and cams == cams_before):
+                observations[x] = Observation(x, step, before, agent.state, p, inboxes[x], out, fr_call,
+                                              list(self.recorder.fires), cams_before, cams, statuses)
+            outs[x] = out
+            # FD hands FR a diagnosis only when it differs from the previous one it handed over,
+            # which is the previous tick's diagnosis (FD runs only while the app runs).
+            changed = before.app_running and statuses != statuses_before
+            raw[2].append((x, p, writes, link_in[x], inboxes[x], out, statuses, changed, delivered))
+        for x in self.ids:
+            for m in outs[x].messages:
+                self.links[x].push(m)
+                if is_control(m):
+                    self._undelivered[self.other(x)].append(m)
+        self.pending = {x: Pending() for x in self.ids}
+        self.step += 1
+        self.ticks += 1
+        self.steps.append(raw)
+        found = self.checker.check(self, observations) if self.checker and observations else []
+        self.violations.extend(found)
+        return found
+
+    def _input_row(self, x, p: Pending, writes, link_in, inbox, out, statuses, changed=False,
+                   delivered=()) -> dict:
+        healthy = self.agents[x].fd.healthy
+        d = out.decision
+        entry = {"id": x, "ground": ground_name(p.ground) if p.ground else None,
+                 "event": p.event, "bus_event": p.bus_event, "bus_warning": p.bus_warning,
+                 "telemetry": dict(p.telemetry), "link_in": link_in,
+                 "received": [describe(m) for m in inbox if not isinstance(m, StateOfHealth)],
+                 "received_soh": sum(isinstance(m, StateOfHealth) for m in inbox),
+                 "unhealthy": sorted(k for k, v in statuses.items() if v != healthy.get(k)),
+                 "fr": None if d is None else {"level": d.level, "rule": d.rule, "gated": d.gated,
+                                               "role_response": d.role_response,
+                                               "mode_response": d.mode_response},
+                 "sent": [describe(m) for m in out.messages if not isinstance(m, StateOfHealth)],
+                 "diagnosis_changed": bool(changed), "delivered": list(delivered)}
+        if p.ground is not None and p.ground.kind == "role":
+            entry["ground_epoch"] = p.ground.epoch
+        return entry
+
+    def telemetry_now(self, x: str) -> dict:
+        """The channels of member ``x`` that differ from nominal now (what the fuzzer set)."""
+        values = self.agents[x].db.values
+        return {ch: v for ch, v in values.items() if ch in self.nominal and v != self.nominal[ch]
+                and self.spec.channel[ch].source == "local"}
+
+    def advance(self, ticks: int) -> list:
+        """Tick ``ticks`` times (inputs queued now apply to the first); stop at a violation."""
+        for _ in range(ticks):
+            found = self.tick()
+            if found:
+                return found
+        return []
+
+    def clone(self) -> "World":
+        """An independent copy (agents, links, clock) sharing the spec, runtime and checker."""
+        memo = {id(self.spec): self.spec, id(self.runtime): self.runtime, id(self.recorder): self.recorder,
+                id(self.checker): self.checker, id(self.steps): list(self.steps), id(self.nominal): self.nominal}
+        return copy.deepcopy(self, memo)
+
+    def trace(self, failing_step: Optional[int] = None) -> dict:
+        """The run so far as a counterexample dict (shape of :func:`verify.trace.decode`)."""
+        steps = []
+        for step, snapshot, inputs in self.steps:
+            row = self._rows(step, snapshot)
+            row["inputs"] = [self._input_row(*i) for i in inputs]
+            steps.append(row)
+        if not self.crashed:  # a crash aborted the last tick: there is no state after it
+            steps.append(self._rows(self.step, self._snapshot()))
+        return {"failing_step": self.step - 1 if failing_step is None else failing_step,
+                "members": list(self.ids), "steps": steps}
