@@ -201,15 +201,8 @@ BY_NAME = {p.name: p for p in PROPERTIES}
 
 def select(only: list[str] | None) -> list[FuzzProperty]:
     """Properties by name or group prefix (``formation`` selects ``formation.*``), as prove does."""
-    if not only:
-        return list(PROPERTIES)
-    chosen: list[FuzzProperty] = []
-    for name in only:
-        matches = [p for p in PROPERTIES if p.name == name or p.name.startswith(name.rstrip("*.") + ".")]
-        if not matches:
-            raise KeyError(name)
-        chosen += [p for p in matches if p not in chosen]
-    return chosen
+    from ..verify.prove import select as select_from
+    return select_from(only, PROPERTIES)
 
 
 class Checker:

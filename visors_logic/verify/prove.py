@@ -60,12 +60,14 @@ class Options:
     timeout_ms: int = 120000
 
 
-def select(only: list[str] | None) -> list[Property]:
+def select(only: list[str] | None, catalogue=PROPERTIES) -> list:
+    """Properties by name or group prefix (``formation`` selects ``formation.*``); KeyError for
+    a name that selects nothing. Shared by prove and fuzz (``catalogue``)."""
     if not only:
-        return list(PROPERTIES)
+        return list(catalogue)
     chosen = []
     for name in only:
-        matches = [p for p in PROPERTIES if p.name == name or p.name.startswith(name.rstrip("*.") + ".")]
+        matches = [p for p in catalogue if p.name == name or p.name.startswith(name.rstrip("*.") + ".")]
         if not matches:
             raise KeyError(name)
         chosen += [p for p in matches if p not in chosen]
