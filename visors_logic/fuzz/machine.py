@@ -218,6 +218,22 @@ def queue_checked(world: World, x: str, cmd: GroundCommand, in_force: tuple[str,
     return True
 
 
+
+def _command_next_nominal_mode(world, in_force) -> bool:
+    """Ground-command both members along the first explicit command edge from their mode into a
+    nominal mode (e.g. Preliminary Operations -> Standby); True if there was one."""
+    spec, ids = world.spec, world.ids
+    mode = world.state(ids[0]).mode
+    edge = next((t for t in spec.mode_transitions if t.kind == "command" and not t.generated
+                 and t.source == mode and spec.mode[t.target].nominal), None)
+    if edge is None:
+        return False
+    for x in ids:
+        queue_checked(world, x, GroundCommand("mode", edge.trigger), in_force)
+    _raise_first(world, world.tick())
+    return True
+
+
 def bring_up(world: World, start: str, active: str, in_force: tuple[str, ...]) -> None:
     """Reach the start situation through ordinary, assumption-respecting ticks."""
     if start == "launch":
@@ -248,13 +264,7 @@ def bring_up(world: World, start: str, active: str, in_force: tuple[str, ...]) -
         role = spec.maneuvering_role if x == active else spec.non_maneuvering_role
         queue_checked(world, x, GroundCommand("role", role, epoch), in_force)
     _raise_first(world, world.tick())
-    mode = world.state(ids[0]).mode
-    edge = next((t for t in spec.mode_transitions if t.kind == "command" and not t.generated
-                 and t.source == mode and spec.mode[t.target].nominal), None)
-    if edge is not None:
-        for x in ids:
-            queue_checked(world, x, GroundCommand("mode", edge.trigger), in_force)
-        _raise_first(world, world.tick())
+    _command_next_nominal_mode(world, in_force)
     nominal = next((t.source for t in spec.regime_transitions if t.trigger == "fault_response"), None)
     go = next((t for t in spec.regime_transitions if t.kind == "command" and t.target == nominal
                and t.source == world.state(ids[0]).regime), None)
@@ -263,13 +273,7 @@ def bring_up(world: World, start: str, active: str, in_force: tuple[str, ...]) -
             queue_checked(world, x, GroundCommand("regime", go.trigger), in_force)
         _raise_first(world, world.tick())
     if start == "science":
-        mode = world.state(ids[0]).mode
-        edge = next((t for t in spec.mode_transitions if t.kind == "command" and not t.generated
-                     and t.source == mode and spec.mode[t.target].nominal), None)
-        if edge is not None:
-            for x in ids:
-                queue_checked(world, x, GroundCommand("mode", edge.trigger), in_force)
-            _raise_first(world, world.tick())
+        if _command_next_nominal_mode(world, in_force):
             events = gnc_events(spec)
             if events:
                 for x in ids:
