@@ -40,6 +40,10 @@ from .scenario import Scenario
 
 MEMBERS = ("dsc", "osc")
 NAV_LINK_TIMEOUT_S = 10.0  # no remote GNSS data for this long: relative navigation degrades
+# The [CONOPS] holding period and chief auto-switch buffer are timers whose end is an event of
+# the spec (fault_response holding.event, auto_switch.buffer_event); the ConOps gives no length.
+# ASSUMPTION: 60 s holding, 300 s buffer; a scenario's ``timers: {hold_s, buffer_s}`` overrides.
+DEFAULT_TIMERS_S = {"hold_s": 60.0, "buffer_s": 300.0}
 
 
 @dataclass
@@ -64,6 +68,7 @@ class MemberSim:
     prop_cycles_seen: int = 0
     isl_cycles_seen: int = 0
     pending_bus: list = field(default_factory=list)  # (t, bus_event)
+    timers: dict = field(default_factory=dict)  # FR timer event (hold/buffer) -> due time
 
 
 @dataclass
@@ -139,6 +144,13 @@ class Simulation:
             self.members[m] = MemberSim(m, agent, nav,
                                         G.CollisionRiskService(rcfg), G.Guidance(gcfg, 1.0 if m == "osc" else -1.0))
         self.sub = {s: i for i, s in enumerate(self.rt.subsystems)}
+        fr = spec.fault_response
+        delays = {**DEFAULT_TIMERS_S, **scenario.timers}
+        self.timer_delays = {}  # state flag -> (event, delay)
+        if fr.holding is not None:
+            self.timer_delays["holding"] = (fr.holding.event, float(delays["hold_s"]))
+        if fr.auto_switch is not None:
+            self.timer_delays["switch_pending"] = (fr.auto_switch.buffer_event, float(delays["buffer_s"]))
 
     def _initial_state(self, cfg: dict):
         rt, spec = self.rt, self.spec
@@ -266,6 +278,11 @@ class Simulation:
                 tel = self._telemetry(ms, t)
                 ev = ms.events
                 ms.events = []
+                if ms.timers:
+                    due = [e for e, at in ms.timers.items() if at <= t]
+                    for e in due:
+                        del ms.timers[e]
+                    ev = ev + due
                 outs[m] = ms.agent.tick(t, tel, inbox, ev, cmds[m], bus_event, warning)
                 self.ticks += 1
                 dec = outs[m].decision
@@ -275,6 +292,12 @@ class Simulation:
                     # the assert handler / bus warning path: FR decided on the dying app's statuses,
                     # which only the fsw_app_local = 0 row matches (runtime step._shutdown)
                     l2_rows[m].setdefault(app_down_row, t)
+                for flag, (e, delay) in self.timer_delays.items():
+                    was, now = getattr(before[m], flag), getattr(ms.agent.state, flag)
+                    if now and (not was or e in ev):
+                        ms.timers[e] = t + delay
+                    elif not now:
+                        ms.timers.pop(e, None)
                 if "fsw_assert" in ms.faults and not ms.agent.state.app_running:
                     del ms.faults["fsw_assert"]  # the assert was handled: the app is down
             for ms in order:
@@ -330,6 +353,7 @@ class Simulation:
                     bounds.append(ends[ei].end_s)
                 if gi < len(ground):
                     bounds.append(ground[gi].at_s)
+                bounds.extend(at for ms in order for at in ms.timers.values())
                 t_next = stepper.quiet_until(step, before, outs, next_nav, min(bounds))
                 if t_next > step + 1:
                     now = (order[0].nav.sigma, order[1].nav.sigma)

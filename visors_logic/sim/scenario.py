@@ -101,6 +101,9 @@ SCHEMA: dict[str, Any] = {
                                      "roe_m": {"type": "array", "items": _num, "minItems": 6, "maxItems": 6}}},
         "spacecraft": {"type": "object", "additionalProperties": False, "required": ["dsc", "osc"],
                        "properties": {"dsc": _member_state, "osc": _member_state}},
+        "timers": {"type": "object", "additionalProperties": False,
+                   "properties": {"hold_s": {"type": "number", "minimum": 0},
+                                  "buffer_s": {"type": "number", "minimum": 0}}},
         "link": {"type": "object", "additionalProperties": False,
                  "properties": {"latency_s": {"type": "number", "minimum": 0},
                                 "loss_probability": {"type": "number", "minimum": 0, "maximum": 1}}},
@@ -209,6 +212,7 @@ class Scenario:
     formation: dict = field(default_factory=lambda: {"relative_orbit": "standby"})
     link: dict = field(default_factory=dict)
     gnc: dict = field(default_factory=dict)
+    timers: dict = field(default_factory=dict)  # hold_s / buffer_s (engine.DEFAULT_TIMERS_S)
     faults: list[Fault] = field(default_factory=list)
     ground: list[Ground] = field(default_factory=list)
     expect: dict = field(default_factory=dict)
@@ -264,6 +268,7 @@ def load_scenario(path: str | Path, spec=None) -> Scenario:
                   fmeca=data.get("fmeca", ""), spec=data.get("spec"), seed=int(data.get("seed", 1)),
                   dynamics=data.get("dynamics", "truth"), record_step_s=float(data.get("record_step_s", 10.0)),
                   orbit=dict(data.get("orbit", {})), link=dict(data.get("link", {})), gnc=dict(data.get("gnc", {})),
+                  timers=dict(data.get("timers", {})),
                   expect=data.get("expect", {}) or {}, raw=data)
     if "ballistic_m2_kg" in data:
         sc.ballistic.update(data["ballistic_m2_kg"])
