@@ -134,6 +134,32 @@ def test_unknown_key_is_located(tmp_path, spec):
     assert f"{path}:7:1" in err.value.render()
 
 
+def test_legacy_and_inapplicable_settings_are_located_errors(tmp_path, spec):
+    # ISSUE 10 item 3: a setting the simulation would not read is an error, never silently ignored
+    path = _write(tmp_path, BASE + "gnc: {nav_growth_m_per_s: 0.01}\n"
+                  "faults:\n  - {what: prop_hw, spacecraft: osc, at_s: 10, persistent: true}\n")
+    with pytest.raises(SpecError) as err:
+        load_scenario(path, spec)
+    text = err.value.render()
+    assert f"{path}:7:" in text and "nav_growth_m_per_s" in text and "nav_accel_noise" in text
+    assert f"{path}:9:" in text and "'persistent' has no effect on a prop_hw fault" in text
+
+
+def test_every_gnc_setting_reaches_the_engine(spec):
+    """Each gnc key the schema accepts (legacy ones aside) changes a configuration the engine uses."""
+    import dataclasses
+
+    from visors_logic.sim.engine import Simulation
+    from visors_logic.sim.scenario import LEGACY_GNC, SCHEMA
+
+    base = load_scenario(SCEN / "fm04_isl_fault_active.yaml", spec)
+    for key in set(SCHEMA["properties"]["gnc"]["properties"]) - set(LEGACY_GNC):
+        value = 7 if key.endswith("orbits") else 7.25
+        sim = Simulation(dataclasses.replace(base, gnc={key: value}), spec)
+        configs = [dataclasses.asdict(c) for c in (sim.gcfg, sim.ncfg, sim.rcfg)]
+        assert any(value in c.values() for c in configs), key
+
+
 @pytest.fixture(scope="module")
 def counterexample(tmp_path_factory):
     """A flawed spec (boot active + autonomous) and its never_both_active counterexample."""

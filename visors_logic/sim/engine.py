@@ -130,7 +130,7 @@ class Simulation:
                            meas_period_s=float(g.get("nav_meas_period_s", G.NavConfig.meas_period_s)),
                            accel_noise=float(g.get("nav_accel_noise", G.NavConfig.accel_noise)))
         rcfg = G.RiskConfig(period_s=float(g.get("risk_period_s", 600.0)), grid_s=float(g.get("risk_grid_s", 30.0)))
-        self.gcfg = gcfg
+        self.gcfg, self.ncfg, self.rcfg = gcfg, ncfg, rcfg
         link = scenario.link
         outages = [(f_.at_s, f_.end_s) for f_ in scenario.faults if f_.what == "isl_outage"]
         self.link = Link(LinkConfig(float(link.get("latency_s", 1.0)), float(link.get("loss_probability", 0.0)),

@@ -148,6 +148,24 @@ SCHEMA: dict[str, Any] = {
 }
 
 
+#: gnc settings of the first navigation stand-in (truth + AR(1) noise) that the Kalman filter
+#: (gnc.Navigation) replaced: still accepted by the schema so an old scenario gets a located
+#: error with the replacement instead of a generic "unknown key", never silently ignored.
+LEGACY_GNC = {
+    "nav_growth_m_per_s": "remove it: without measurements the filter's covariance now grows through its "
+                          "process noise; set gnc.nav_accel_noise [m/s^1.5] to change how fast",
+    "nav_reconverge_s": "remove it: the filter reconverges from its measurements; set gnc.nav_meas_period_s "
+                        "to change how often they come",
+}
+#: Fault fields that only some kinds read; on any other kind they are a located error.
+FAULT_FIELDS = {
+    "signature": ("isl_hw",),
+    "bus_event": ("bus_exit_sudden", "bus_exit_warning"),
+    "warning_s": ("bus_exit_warning",),
+    "persistent": ("prop_sw",),
+    "value": ("collision_risk_forced", "adcs_pointing"),
+}
+
 # Ranges that keep the GNC stand-ins and the orbit meaningful and bounded (a 1e-9 s risk grid
 # would be 10^14 samples, an eccentricity >= 1 no orbit at all): out of range is a located
 # error, not a hang or a crash. Applied to whichever of these keys the schema above declares.
@@ -282,8 +300,16 @@ def load_scenario(path: str | Path, spec=None) -> Scenario:
     if "roe_m" in form and form.get("relative_orbit") != "custom":
         out.error(data["formation"].key_at("roe_m"), "roe_m is used only with relative_orbit: custom",
                   "set 'relative_orbit: custom' or remove roe_m")
+    for key, hint in LEGACY_GNC.items():
+        if key in sc.gnc:
+            out.error(data["gnc"].key_at(key), f"gnc.{key} is a setting of the old navigation stand-in "
+                      "that the simulation no longer reads", hint)
     for i, f in enumerate(data.get("faults", []) or []):
         where = data["faults"].at(i)
+        for key, kinds in FAULT_FIELDS.items():
+            if key in f and f["what"] not in kinds:
+                out.error(f.key_at(key), f"{key!r} has no effect on a {f['what']} fault",
+                          f"remove it (it applies only to {', '.join(kinds)})")
         members = _resolve(f["spacecraft"], roles)
         if not members:
             out.error(f.at("spacecraft"), f"no spacecraft has the initial role {f['spacecraft']!r}",
