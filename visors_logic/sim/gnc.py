@@ -90,7 +90,8 @@ class NavConfig:
     init_sigma_m: float = 0.05
 
 
-_RN5 = np.array([0, 2, 3, 4, 5])  # the ROE that enter the RN position (all but dlambda)
+_RN5 = np.array([0, 2, 3, 4, 5])
+_EYE6 = np.eye(6)  # the ROE that enter the RN position (all but dlambda)
 
 
 def _process_noise(a_m: float, accel_noise: float) -> np.ndarray:
@@ -133,15 +134,16 @@ class Navigation:
         self._sigma = 0.0
         r = np.array([config.meas_sigma_m] * 3 + [config.meas_sigma_m_s] * 3) ** 2
         self._r_rtn = np.diag(r)
+        self._r_sd = np.sqrt(r)
 
     # -- time update
     def _propagate(self, dt: float) -> None:
         m = self.model
         assert m is not None  # both callers check for a model first
-        phi = m.stm(dt)[0]
+        phi = m.stm1(dt)
         x = phi @ self.x
         if m.da_rate_per_s != 0.0:
-            x = x + m.da_rate_per_s * m.drag_response(dt)[0]
+            x = x + m.da_rate_per_s * m.drag_response1(dt)
         self.x = x
         self.P = phi @ self.P @ phi.T + self.Q * dt
 
@@ -149,10 +151,8 @@ class Navigation:
         dt = t - self.t
         if dt <= 0.0 or self.model is None:
             return
-        m = self.model
         self._propagate(dt)
-        self.model = RelativeOrbitModel(type(m.chief).from_array(m.chief_at(dt)[0]), j2=m.j2,
-                                        da_rate_per_s=m.da_rate_per_s, chief_a_rate_m_s=m.chief_a_rate_m_s)
+        self.model = self.model.at(dt)
         self.t = t
 
     # -- measurement update
@@ -166,15 +166,14 @@ class Navigation:
             self._propagate(t - self.t)  # (the model is re-anchored below: no need to re-epoch it)
         self.model = model  # re-anchor the chief from the member's own absolute GNSS
         self.t = t
-        from .roe import roe_to_rtn_matrix
-        j = roe_to_rtn_matrix(model.chief.a_m, model.chief.u_rad)
-        m_inv = np.linalg.inv(j)
+        from .roe import rtn_to_roe_matrix
+        m_inv = rtn_to_roe_matrix(model.chief.a_m, model.chief.u_rad)
         r = m_inv @ self._r_rtn @ m_inv.T
-        z = np.asarray(true_mean_roe, float) + m_inv @ (np.sqrt(np.diag(self._r_rtn)) * self.rng.standard_normal(6))
+        z = np.asarray(true_mean_roe, float) + m_inv @ (self._r_sd * self.rng.standard_normal(6))
         s_mat = self.P + r
         k = np.linalg.solve(s_mat.T, self.P.T).T
         self.x = self.x + k @ (z - self.x)
-        ik = np.eye(6) - k
+        ik = _EYE6 - k
         self.P = ik @ self.P @ ik.T + k @ r @ k.T
         self.t_meas = t
         self.updates += 1

@@ -69,12 +69,11 @@ class RoePlant:
     def model_at(self, t: float) -> RelativeOrbitModel:
         """A relative orbit model with its epoch at ``t`` (for the on-board GNC's predictions)."""
         t0, model, _ = self.segments[-1]
-        return RelativeOrbitModel(ChiefOrbit.from_array(model.chief_at(t - t0)[0]), j2=self.j2,
-                                  da_rate_per_s=self.da_rate)
+        return model.at(t - t0)
 
     def roe(self, t: float) -> np.ndarray:
         t0, model, x0 = self.segments[-1]
-        return model.propagate(x0, t - t0)[0]
+        return model.propagate1(x0, t - t0)
 
     def mean_roe(self, t: float) -> np.ndarray:
         """The ROE the GNC's mean-element model works with (here the plant's own state)."""
@@ -82,7 +81,7 @@ class RoePlant:
 
     def chief(self, t: float) -> np.ndarray:
         t0, model, _ = self.segments[-1]
-        return model.chief_at(t - t0)[0]
+        return np.array(model.chief_at1(t - t0))
 
     def a_u(self, t: float) -> tuple[float, float]:
         c = self.chief(t)
@@ -90,8 +89,8 @@ class RoePlant:
 
     def impulse(self, t: float, spacecraft: int, dv_rtn: np.ndarray) -> None:
         t0, model, x0 = self.segments[-1]
-        chief = model.chief_at(t - t0)[0]
-        x = model.propagate(x0, t - t0)[0]
+        chief = np.array(model.chief_at1(t - t0))
+        x = model.propagate1(x0, t - t0)
         sign = 1.0 if spacecraft == 1 else -1.0
         x = x + sign * gve_matrix(chief[0], chief[U]) @ np.asarray(dv_rtn, float)
         new = RelativeOrbitModel(ChiefOrbit.from_array(chief), j2=self.j2, da_rate_per_s=self.da_rate)

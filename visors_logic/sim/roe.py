@@ -36,6 +36,7 @@ zero) without needing an analytical osculating-to-mean theory.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -194,10 +195,83 @@ class RelativeOrbitModel:
     da_rate_per_s: float = 0.0
     chief_a_rate_m_s: float = 0.0
 
-    @property
+    @functools.cached_property
     def factors(self) -> J2Factors:
+        """(Cached: the model is immutable.)"""
         c = self.chief
         return J2Factors.of(c.a_m, c.eccentricity, c.i_rad)
+
+    def stm1(self, dt_s: float) -> np.ndarray:
+        """The STM (6, 6) over one scalar dt_s: stm(dt_s)[0] computed with scalar math (the
+        per-measurement and per-query path of the navigation filter and the plants)."""
+        f = self.factors
+        tau = float(dt_s)
+        if not self.j2:
+            phi = np.eye(6)
+            phi[1, 0] = -1.5 * f.n * tau
+            return phi
+        c = self.chief
+        kap, eta = f.kappa, f.eta
+        big_f, big_g = 4.0 + 3.0 * eta, 1.0 / eta ** 2
+        P, Q, S, T = f.P, f.Q, f.S, f.T
+        rot = f.argp_rate * tau
+        cos_r, sin_r = math.cos(rot), math.sin(rot)
+        exi, eyi = c.e_x, c.e_y
+        exf = exi * cos_r - eyi * sin_r
+        eyf = exi * sin_r + eyi * cos_r
+        kt = kap * tau
+        return np.array([
+            [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [-(1.5 * f.n + 3.5 * kap * (1.0 + eta) * P) * tau, 1.0, kt * exi * big_f * big_g * P,
+             kt * eyi * big_f * big_g * P, -kt * big_f * S, 0.0],
+            [3.5 * kt * eyf * Q, 0.0, cos_r - 4.0 * kt * exi * eyf * big_g * Q,
+             -sin_r - 4.0 * kt * eyi * eyf * big_g * Q, 5.0 * kt * eyf * S, 0.0],
+            [-3.5 * kt * exf * Q, 0.0, sin_r + 4.0 * kt * exi * exf * big_g * Q,
+             cos_r + 4.0 * kt * eyi * exf * big_g * Q, -5.0 * kt * exf * S, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+            [3.5 * kt * S, 0.0, -4.0 * kt * exi * big_g * S, -4.0 * kt * eyi * big_g * S, 2.0 * kt * T, 1.0]])
+
+    def drag_response1(self, dt_s: float) -> np.ndarray:
+        """drag_response(dt_s)[0] for one scalar dt_s (scalar math)."""
+        f = self.factors
+        tau = float(dt_s)
+        h = 0.5 * tau * tau
+        if not self.j2:
+            return np.array([tau, -1.5 * f.n * h, 0.0, 0.0, 0.0, 0.0])
+        c = self.chief
+        rot = f.argp_rate * tau
+        cos_r, sin_r = math.cos(rot), math.sin(rot)
+        exf = c.e_x * cos_r - c.e_y * sin_r
+        eyf = c.e_x * sin_r + c.e_y * cos_r
+        k = 3.5 * f.kappa * h
+        return np.array([tau, -(1.5 * f.n + 3.5 * f.kappa * (1.0 + f.eta) * f.P) * h, k * eyf * f.Q,
+                         -k * exf * f.Q, 0.0, k * f.S])
+
+    def propagate1(self, roe0: np.ndarray, dt_s: float) -> np.ndarray:
+        """propagate(roe0, dt_s)[0] for one scalar dt_s."""
+        x = self.stm1(dt_s) @ np.asarray(roe0, dtype=float)
+        if self.da_rate_per_s != 0.0:
+            x = x + self.da_rate_per_s * self.drag_response1(dt_s)
+        return x
+
+    def chief_at1(self, dt_s: float) -> tuple[float, float, float, float, float, float]:
+        """chief_at(dt_s)[0] for one scalar dt_s, as a tuple (a, e_x, e_y, i, RAAN, u)."""
+        c, f = self.chief, self.factors
+        tau = float(dt_s)
+        rot = (f.argp_rate if self.j2 else 0.0) * tau
+        cos_r, sin_r = math.cos(rot), math.sin(rot)
+        a_dot_rel = self.chief_a_rate_m_s / c.a_m
+        u_rate = f.arg_latitude_rate if self.j2 else f.n
+        return (c.a_m + self.chief_a_rate_m_s * tau, c.e_x * cos_r - c.e_y * sin_r, c.e_x * sin_r + c.e_y * cos_r,
+                c.i_rad, (c.raan_rad + (f.raan_rate if self.j2 else 0.0) * tau) % TWO_PI,
+                (c.u_rad + u_rate * tau - 0.75 * f.n * a_dot_rel * tau * tau) % TWO_PI)
+
+    def at(self, dt_s: float) -> RelativeOrbitModel:
+        """The same model re-epoched dt_s later (the chief's mean elements carried forward)."""
+        if dt_s == 0.0:
+            return self
+        return RelativeOrbitModel(ChiefOrbit(*self.chief_at1(dt_s)), j2=self.j2, da_rate_per_s=self.da_rate_per_s,
+                                  chief_a_rate_m_s=self.chief_a_rate_m_s)
 
     def chief_at(self, dt_s: np.ndarray | float) -> np.ndarray:
         """Mean chief nonsingular elements [K, 6] at epoch + dt_s."""
@@ -228,6 +302,13 @@ class RelativeOrbitModel:
         if not self.j2:
             phi[..., 1, 0] = -1.5 * f.n * tau
             return phi
+        for (i, j), v in self._stm_entries(tau).items():
+            phi[..., i, j] = v
+        return phi
+
+    def _stm_entries(self, tau: np.ndarray) -> dict[tuple[int, int], np.ndarray]:
+        """The J2 STM's entries that differ from the identity (Koenig et al. eq. A6), as arrays."""
+        f = self.factors
         c = self.chief
         kap, eta = f.kappa, f.eta
         big_e, big_f, big_g = 1.0 + eta, 4.0 + 3.0 * eta, 1.0 / eta ** 2
@@ -238,23 +319,63 @@ class RelativeOrbitModel:
         exf = exi * cos_r - eyi * sin_r
         eyf = exi * sin_r + eyi * cos_r
         kt = kap * tau
-        phi[..., 1, 0] = -(1.5 * f.n + 3.5 * kap * big_e * P) * tau
-        phi[..., 1, 2] = kt * exi * big_f * big_g * P
-        phi[..., 1, 3] = kt * eyi * big_f * big_g * P
-        phi[..., 1, 4] = -kt * big_f * S
-        phi[..., 2, 0] = 3.5 * kt * eyf * Q
-        phi[..., 2, 2] = cos_r - 4.0 * kt * exi * eyf * big_g * Q
-        phi[..., 2, 3] = -sin_r - 4.0 * kt * eyi * eyf * big_g * Q
-        phi[..., 2, 4] = 5.0 * kt * eyf * S
-        phi[..., 3, 0] = -3.5 * kt * exf * Q
-        phi[..., 3, 2] = sin_r + 4.0 * kt * exi * exf * big_g * Q
-        phi[..., 3, 3] = cos_r + 4.0 * kt * eyi * exf * big_g * Q
-        phi[..., 3, 4] = -5.0 * kt * exf * S
-        phi[..., 5, 0] = 3.5 * kt * S
-        phi[..., 5, 2] = -4.0 * kt * exi * big_g * S
-        phi[..., 5, 3] = -4.0 * kt * eyi * big_g * S
-        phi[..., 5, 4] = 2.0 * kt * T
-        return phi
+        return {
+            (1, 0): -(1.5 * f.n + 3.5 * kap * big_e * P) * tau,
+            (1, 2): kt * (exi * big_f * big_g * P), (1, 3): kt * (eyi * big_f * big_g * P), (1, 4): -kt * (big_f * S),
+            (2, 0): 3.5 * kt * eyf * Q, (2, 2): cos_r - 4.0 * kt * exi * eyf * big_g * Q,
+            (2, 3): -sin_r - 4.0 * kt * eyi * eyf * big_g * Q, (2, 4): 5.0 * kt * eyf * S,
+            (3, 0): -3.5 * kt * exf * Q, (3, 2): sin_r + 4.0 * kt * exi * exf * big_g * Q,
+            (3, 3): cos_r + 4.0 * kt * eyi * exf * big_g * Q, (3, 4): -5.0 * kt * exf * S,
+            (5, 0): 3.5 * kt * S, (5, 2): -4.0 * kt * exi * big_g * S, (5, 3): -4.0 * kt * eyi * big_g * S,
+            (5, 4): 2.0 * kt * T,
+        }
+
+    def rn_rows(self, dt_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """The radial and normal rows (K, 6) each of J(a(t), u(t)) Phi(t) at epoch + dt_s: the
+        linear map from the epoch ROE to the RN position [m] (roe_to_rtn_matrix rows 0 and 2
+        times stm), built entry by entry from 1-D arrays (GNC-046's look-ahead, safety.py); and
+        the RN position (2, K) [m] that the differential-drag rate adds (None without drag)."""
+        tau = np.atleast_1d(np.asarray(dt_s, dtype=float)).ravel()
+        c, f = self.chief, self.factors
+        u_rate = f.arg_latitude_rate if self.j2 else f.n
+        u = c.u_rad + u_rate * tau - 0.75 * f.n * (self.chief_a_rate_m_s / c.a_m) * tau * tau
+        a = c.a_m + self.chief_a_rate_m_s * tau
+        cu, su = np.cos(u), np.sin(u)
+        e = self._stm_entries(tau) if self.j2 else {(1, 0): -1.5 * f.n * tau}
+        zero = np.zeros_like(tau)
+
+        def g(i: int, j: int) -> np.ndarray | float:
+            return e.get((i, j), 1.0 if i == j else zero)
+
+        r = np.empty((tau.size, 6))
+        r[:, 0] = a * (1.0 - cu * g(2, 0) - su * g(3, 0))
+        r[:, 1] = 0.0
+        r[:, 2] = -a * (cu * g(2, 2) + su * g(3, 2))
+        r[:, 3] = -a * (cu * g(2, 3) + su * g(3, 3))
+        r[:, 4] = -a * (cu * g(2, 4) + su * g(3, 4))
+        r[:, 5] = 0.0
+        n = np.empty((tau.size, 6))
+        n[:, 0] = -a * cu * g(5, 0)
+        n[:, 1] = 0.0
+        n[:, 2] = -a * cu * g(5, 2)
+        n[:, 3] = -a * cu * g(5, 3)
+        n[:, 4] = a * (su - cu * g(5, 4))
+        n[:, 5] = -a * cu
+        if self.da_rate_per_s == 0.0:
+            return r, n, None
+        # the RN position of the drag response (drag_response), per second of its rate
+        h = 0.5 * tau * tau * self.da_rate_per_s
+        d_r = a * tau * self.da_rate_per_s
+        d_n = zero
+        if self.j2:
+            rot = f.argp_rate * tau
+            cos_r, sin_r = np.cos(rot), np.sin(rot)
+            exf = c.e_x * cos_r - c.e_y * sin_r
+            eyf = c.e_x * sin_r + c.e_y * cos_r
+            k = 3.5 * f.kappa * h
+            d_r = d_r - a * k * f.Q * (cu * eyf - su * exf)
+            d_n = -a * cu * k * f.S
+        return r, n, np.stack([d_r, d_n])
 
     def drag_response(self, dt_s: np.ndarray | float) -> np.ndarray:
         """ROE change [K, 6] per unit constant d(da)/dt after dt_s (column of the augmented STM).
@@ -319,6 +440,25 @@ def roe_to_rtn_matrix(a_m: np.ndarray | float, u_rad: np.ndarray | float,
     m[..., 5, 4] = an * cu
     m[..., 5, 5] = an * su
     return m
+
+
+def rtn_to_roe_matrix(a_m: float, u_rad: float, mu: float = MU_EARTH_M3_S2) -> np.ndarray:
+    """The inverse (6, 6) of roe_to_rtn_matrix at one (a, u), in closed form (scalar math).
+
+    From the map of the module docstring with p = r/a, w = v/(a n): da = 4 p_R + 2 w_T,
+    dlambda = p_T - 2 w_R, dex = 3 c p_R + s w_R + 2 c w_T, dey = 3 s p_R - c w_R + 2 s w_T,
+    dix = s p_N + c w_N, diy = -c p_N + s w_N (c, s = cos u, sin u)."""
+    a = float(a_m)
+    an = a * math.sqrt(mu / a ** 3)
+    c, s = math.cos(u_rad), math.sin(u_rad)
+    ia, iv = 1.0 / a, 1.0 / an
+    return np.array([
+        [4.0 * ia, 0.0, 0.0, 0.0, 2.0 * iv, 0.0],
+        [0.0, ia, 0.0, -2.0 * iv, 0.0, 0.0],
+        [3.0 * c * ia, 0.0, 0.0, s * iv, 2.0 * c * iv, 0.0],
+        [3.0 * s * ia, 0.0, 0.0, -c * iv, 2.0 * s * iv, 0.0],
+        [0.0, 0.0, s * ia, 0.0, 0.0, c * iv],
+        [0.0, 0.0, -c * ia, 0.0, 0.0, s * iv]])
 
 
 def roe_to_rtn(roe: np.ndarray, a_m: np.ndarray | float, u_rad: np.ndarray | float) -> np.ndarray:

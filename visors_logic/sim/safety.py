@@ -129,16 +129,21 @@ def rn_margin(model: RelativeOrbitModel, roe0: np.ndarray, covariance0: np.ndarr
     sigma, conservative whatever the direction of the separation, and well defined at zero
     separation. The "separation including n-sigma errors" is sep - n_sigma * sigma.
     """
-    tau = np.atleast_1d(np.asarray(dt_s, dtype=float))
-    chief = model.chief_at(tau)
-    phi = model.stm(tau)
-    x = phi @ np.asarray(roe0, dtype=float).reshape(6)
-    if model.da_rate_per_s != 0.0:
-        x = x + model.da_rate_per_s * model.drag_response(tau)
-    j = roe_to_rtn_matrix(chief[..., 0], chief[..., 5])[..., [0, 2], :]
-    sep = np.linalg.norm((j @ x[..., None])[..., 0], axis=-1)
-    jp = j @ phi                                   # (K, 2, 6): map the covariance only to RN
-    c = (jp @ np.asarray(covariance0, dtype=float)) @ np.swapaxes(jp, -1, -2)
+    tau = np.atleast_1d(np.asarray(dt_s, dtype=float)).ravel()
+    x0 = np.asarray(roe0, dtype=float).reshape(6)
+    p0 = np.asarray(covariance0, dtype=float).reshape(6, 6)
+    # Only the two RN rows of J(u) Phi(tau) are needed (K, 6 each, RelativeOrbitModel.rn_rows):
+    # every product below is a 2-D one, no batched 6x6 matrix products (~10x faster at K = 2881)
+    jp_r, jp_n, drag = model.rn_rows(tau)
+    r_r, r_n = jp_r @ x0, jp_n @ x0
+    if drag is not None:
+        r_r, r_n = r_r + drag[0], r_n + drag[1]
+    sep = np.hypot(r_r, r_n)
+    m_r, m_n = jp_r @ p0, jp_n @ p0
+    c = np.empty((tau.size, 2, 2))
+    c[:, 0, 0] = np.einsum("ki,ki->k", m_r, jp_r)
+    c[:, 1, 1] = np.einsum("ki,ki->k", m_n, jp_n)
+    c[:, 0, 1] = c[:, 1, 0] = np.einsum("ki,ki->k", m_r, jp_n)
     sigma = np.sqrt(np.maximum(_lambda_max_2x2(c), 0.0))
     return sep, sigma
 
