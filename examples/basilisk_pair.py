@@ -34,7 +34,9 @@ import numpy as np
 FAULT_AT_S = 3600.0
 
 
-def build(spec, hours: float, fault: str, seed: int, burn_mode: str):
+def build(spec, seed: int = 1, burn_mode: str = "impulsive", fsw_period_s: float | None = None):
+    """The Basilisk simulation: (sim, spacecraft objects, FM modules, state recorders, link, chief).
+    ``fsw_period_s``: the flight-software task's period (default: the spec's FD period)."""
     from Basilisk.simulation import gravityEffector, spacecraft
     from Basilisk.utilities import SimulationBaseClass, macros, simIncludeGravBody
 
@@ -51,7 +53,7 @@ def build(spec, hours: float, fault: str, seed: int, burn_mode: str):
     proc = sim.CreateNewProcess("visors")
     dt = macros.sec2nano(spec.fd_period_s)
     # the flight software runs before the dynamics in each step (higher priority first)
-    proc.addTask(sim.CreateNewTask("fsw", dt), 20)
+    proc.addTask(sim.CreateNewTask("fsw", macros.sec2nano(fsw_period_s or spec.fd_period_s)), 20)
     proc.addTask(sim.CreateNewTask("dynamics", dt), 10)
 
     grav = simIncludeGravBody.gravBodyFactory()
@@ -132,7 +134,7 @@ def main(argv: list[str] | None = None) -> int:
 
     wall0 = time.perf_counter()
     spec = load_spec(a.spec)
-    sim, objects, modules, recorders, link, chief = build(spec, a.hours, a.fault, a.seed, a.burn_mode)
+    sim, objects, modules, recorders, link, chief = build(spec, a.seed, a.burn_mode)
     sim.InitializeSimulation()
     end = a.hours * 3600.0
     marks = sorted({FAULT_AT_S, FAULT_AT_S + 600.0, end})

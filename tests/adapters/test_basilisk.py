@@ -1,0 +1,74 @@
+"""The Basilisk adapter: the spec's agent inside a Basilisk simulation (issue 13 item 1).
+
+Skipped only where Basilisk (PyPI ``bsk``, extra ``basilisk``) cannot be imported. The checks
+are facts of the papers, not numbers of the code under test:
+
+* [CONOPS] Table 3: the science relative orbit has a 20 m minimum cross-track (RN) separation;
+* [FM] L3 Escape Decision Logic / [CONOPS] GNC-047: on a collision risk the active member flies
+  one collision-avoidance maneuver and ends in Safe, the passive member goes Safe and never
+  maneuvers (passive role: "never maneuvers"); after one CAM no further autonomous Escape;
+* [CONOPS] Table 4: the CAM stays within the 150 mm/s escape allocation;
+* [CONOPS] GNC-046: the separation never falls below the 5 m risk threshold;
+* [FM] Fault Detection Implementation: FD runs at 1 Hz whatever the task rate.
+"""
+from __future__ import annotations
+
+import importlib.util
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+pytest.importorskip("Basilisk", reason="Basilisk (PyPI bsk, extra 'basilisk') is not installed")
+
+
+@pytest.mark.slow
+def test_example_flies_the_pair_six_hours_with_a_cam(repo):
+    out = subprocess.run([sys.executable, str(repo / "examples" / "basilisk_pair.py"), "--hours", "6"],
+                         capture_output=True, text=True, timeout=900, check=True).stdout
+    s = json.loads(out)
+    assert s["hours"] >= 6
+    dsc, osc = s["members"]["dsc"], s["members"]["osc"]
+    assert osc["final"]["role"] == "active" and dsc["final"]["role"] == "passive"
+    assert osc["final"]["mode"] == "safe" and dsc["final"]["mode"] == "safe"
+    assert "escape" in osc["modes"] and "escape" not in dsc["modes"]
+    assert osc["modes"].index("escape") < osc["modes"].index("safe")
+    cams = [b for b in osc["burns"] if b["purpose"] == "cam" and b["executed"]]
+    assert len(cams) == 1
+    assert 0 < cams[0]["dv_mm_s"] <= 150.0
+    assert cams[0]["t"] >= s["fault_at_s"]
+    assert dsc["burns"] == []
+    assert s["never_both_maneuvering"]
+    assert s["min_rn_separation_m"] > 5.0
+    assert s["min_separation_m"] >= s["min_rn_separation_m"]
+
+
+def test_module_ticks_at_fd_rate_and_sees_table3_orbit(repo, visors_spec):
+    """Two modules in a 0.5 s task: the agents tick once per FD period (1 s), and the Basilisk
+    states they read put the pair on the ConOps science orbit (20 m minimum RN separation)."""
+    mod_spec = importlib.util.spec_from_file_location("basilisk_pair", repo / "examples" / "basilisk_pair.py")
+    assert mod_spec and mod_spec.loader
+    example = importlib.util.module_from_spec(mod_spec)
+    mod_spec.loader.exec_module(example)
+    from Basilisk.utilities import macros
+
+    from visors_logic.sim.truth import eci_to_rtn
+
+    sim, _, modules, recorders, _, _ = example.build(visors_spec, seed=2, fsw_period_s=0.5)
+    ticks: dict[str, list[float]] = {"dsc": [], "osc": []}
+    for m, fm in modules.items():
+        step = fm.logic.step
+        fm.logic.step = lambda t, x, m=m, step=step: (ticks[m].append(t), step(t, x))[1]
+    sim.InitializeSimulation()
+    n = 300
+    sim.ConfigureStopTime(macros.sec2nano(float(n)))
+    sim.ExecuteSimulation()
+    for m in ("dsc", "osc"):
+        assert ticks[m] == [float(k) for k in range(n + 1)]
+    r = {m: np.hstack([recorders[m].r_BN_N, recorders[m].v_BN_N]) for m in recorders}
+    rel = eci_to_rtn(r["dsc"], r["osc"])
+    rn = np.hypot(rel[:, 0], rel[:, 2])
+    assert 19.0 < rn.min() < 21.0
+    assert all(fm.agent.state.mode == "science" for fm in modules.values())
