@@ -63,16 +63,31 @@ def test_int_mode_variable_initial_beyond_int32(tmp_path, cli):
 
 
 @pytest.mark.parametrize("mode", ["safe", "science", "standby"])
-def test_a_renamed_mode_the_backends_rely_on_is_refused(tmp_path, cli, mode):
+def test_a_mode_without_the_meaning_the_backends_rely_on_is_refused(tmp_path, cli, mode):
+    """Renamed everywhere and its ``meaning:`` line dropped: no mode is Safe (Science, ...)
+    any more, which the proofs, the runtime and the simulation need."""
     spec = spec_copy(tmp_path)
+    import re
     for path in spec.glob("*.yaml"):
-        text = path.read_text()
-        import re
+        text = re.sub(rf"\n    meaning: {mode}\b[^\n]*", "", path.read_text())
         path.write_text(re.sub(rf"\b{mode}\b", f"{mode}_renamed", text))
     r = check_error(cli, spec)
-    assert f"no mode {mode!r}" in r.err and f"{spec / 'modes.yaml'}:" in r.err
+    assert f"no mode has meaning {mode!r}" in r.err and f"{spec / 'modes.yaml'}:" in r.err, r
+    assert f"meaning: {mode}" in r.err, r  # the fix says what to write
     prove = cli("prove", spec, "--only", "modes.safe_exit_by_command_or_escape")
     assert prove.code == 2, prove  # was an internal error (ValueError) before the gate
+
+
+@pytest.mark.parametrize("mode", ["safe", "science", "standby"])
+def test_a_renamed_mode_that_keeps_its_meaning_is_valid(tmp_path, cli, mode):
+    spec = spec_copy(tmp_path)
+    import re
+    for path in spec.glob("*.yaml"):
+        text = path.read_text()
+        # every occurrence of the id, but not the meaning word after 'meaning:'
+        path.write_text(re.sub(rf"(?<!meaning: )\b{mode}\b", f"{mode}_renamed", text))
+    r = cli("check", spec)
+    assert r.code == 0, r
 
 
 # ---------------------------------------------------------------- warnings

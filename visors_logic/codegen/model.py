@@ -385,7 +385,7 @@ _KNOWN = {
     "Spec": {"name", "title", "source", "spacecraft", "fd_period_s", "bus", "roles", "role_switch", "regimes",
              "regime_initial", "regime_transitions", "modes", "mode_initial", "boot_default_mode", "variables",
              "triggers", "mode_transitions", "channels", "statuses", "monitors", "fault_response", "fmeca",
-             "assumptions", "link",
+             "assumptions", "link", "subsystems",  # subsystems: read through spec.facts
              "properties"},  # properties.yaml is read by prove and fuzz; nothing to generate
     "FaultResponse": {"order", "offnominal_gate", "l1", "l2", "l3", "auto_switch", "holding"},
     "L3": {"status", "if_active", "if_passive", "priority", "active_override", "active_override_text",
@@ -404,11 +404,12 @@ _KNOWN = {
                    "regime_on_boot", "epochs", "recv_switch"},
     "Bus": {"states", "initial", "hosts_software", "transitions"},
     "BusTransition": {"id", "source", "target", "trigger", "kind", "warning_s"},
-    "Status": {"id", "group", "polarity", "title", "subsystem", "error"},
-    "Channel": {"id", "type", "unit", "source", "nominal", "title"},
+    # meaning: read through spec.facts (the backends name no id)
+    "Status": {"id", "group", "polarity", "title", "subsystem", "error", "meaning"},
+    "Channel": {"id", "type", "unit", "source", "nominal", "title", "meaning"},
     "Variable": {"id", "type", "initial"},
-    "Mode": {"id", "title", "nominal", "maneuvers"},
-    "Trigger": {"id", "source", "title"},
+    "Mode": {"id", "title", "nominal", "maneuvers", "meaning"},
+    "Trigger": {"id", "source", "title", "meaning"},
 }
 
 

@@ -10,9 +10,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 from .errors import Location
 from .expr import Expr, Type
+
+if TYPE_CHECKING:
+    from .facts import Facts
 
 NOWHERE = Location("<generated>")
 Value = bool | int | float | str
@@ -117,6 +121,7 @@ class Mode:
     nominal: bool
     maneuvers: bool
     loc: Location = _loc()
+    meaning: str = ""  # one of vocabulary.MODE_MEANINGS, or ""
 
 
 @dataclass(frozen=True)
@@ -133,6 +138,7 @@ class Trigger:
     source: str  # 'ground' | 'autonomous'
     title: str
     loc: Location = _loc()
+    meaning: str = ""  # one of vocabulary.TRIGGER_MEANINGS, or ""
 
 
 @dataclass(frozen=True)
@@ -169,6 +175,7 @@ class Channel:
     nominal: Value
     title: str
     loc: Location = _loc()
+    meaning: str = ""  # one of vocabulary.CHANNEL_MEANINGS, or ""
 
 
 @dataclass(frozen=True)
@@ -183,6 +190,18 @@ class Status:
     subsystem: str = ""
     error: str = ""  # 'hw' | 'sw' for subsystem statuses
     loc: Location = _loc()
+    meaning: str = ""  # one of vocabulary.STATUS_MEANINGS, or ""
+
+
+@dataclass(frozen=True)
+class Subsystem:
+    """A subsystem FD diagnoses and L1 acts on (monitors.yaml ``subsystems``, or the
+    ``subsystem:`` of the subsystem statuses when that list is absent)."""
+
+    id: str
+    title: str
+    loc: Location = _loc()
+    meaning: str = ""  # one of vocabulary.SUBSYSTEM_MEANINGS, or ""
 
 
 @dataclass(frozen=True)
@@ -415,6 +434,14 @@ class Spec:
     assumptions: tuple[Assumption, ...] = ()
     properties: tuple[PropertyDef, ...] = ()
     link: Link = Link()
+    subsystems: tuple[Subsystem, ...] = ()
+
+    @cached_property
+    def facts(self) -> Facts:
+        """What the backends know of this spec besides its tables, derived once
+        (:mod:`.facts`: the ids' meanings, the regime and mode classes)."""
+        from .facts import derive
+        return derive(self)
 
     # Lookups, derived once. (cached_property writes the instance __dict__ directly, which a
     # frozen dataclass allows.)
@@ -466,6 +493,3 @@ class Spec:
     def non_maneuvering_role(self) -> str:
         return next(r.id for r in self.roles if not r.maneuvers)
 
-    @cached_property
-    def subsystem_statuses(self) -> tuple[Status, ...]:
-        return tuple(s for s in self.statuses if s.group == "subsystem")

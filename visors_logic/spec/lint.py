@@ -13,8 +13,11 @@ handles but is probably not meant - each a located warning, an error under ``che
   x < 3``), or an AND-monitor whose conditions exclude each other; its status is never
   diagnosed.
 
-And one error class that is not about the YAML but about the backends: ids the code relies on
-(:data:`BACKEND_IDS`), reported by :func:`backend_errors`.
+* **implicit meanings**: a mode or trigger whose meaning comes only from its id
+  (:mod:`.vocabulary`, DECISION (implicit meanings)).
+
+And one error class that is not about the YAML but about the backends: meanings the code
+relies on (:data:`.facts.REQUIRED`), reported by :func:`backend_errors`.
 """
 from __future__ import annotations
 
@@ -23,6 +26,8 @@ from collections.abc import Iterable
 
 from . import ir
 from .errors import Diagnostic, Location
+from .expr import BOOL as E_BOOL
+from .expr import FLOAT as E_FLOAT
 
 
 def warnings(spec: ir.Spec) -> list[Diagnostic]:
@@ -31,6 +36,7 @@ def warnings(spec: ir.Spec) -> list[Diagnostic]:
     out += l2_overlaps(spec)
     out += unreachable(spec)
     out += dead_conditions(spec)
+    out += implicit_meanings(spec)
     return sorted(out, key=lambda d: d.location)
 
 
@@ -156,50 +162,80 @@ def dead_conditions(spec: ir.Spec) -> list[Diagnostic]:
     return out
 
 
-# ---------------------------------------------------------------- ids the backends rely on
+# ---------------------------------------------------------------- meanings the backends rely on
 
-#: Mode ids the backends name directly ([FM]/[CONOPS] names): the proofs' step properties
-#: (verify/properties.py: Safe, Escape, Transfer, Science), the fuzzer (Safe, Science) and the
-#: simulation's GNC (Standby, Transfer, Science, Escape). Remove an id here when its backend
-#: reads the meaning from the spec instead.
-BACKEND_MODES = ("standby", "transfer", "science", "safe", "escape")
 #: The runtime tabulates the L2 decision for every input combination (2**n per role) when it is
 #: built, and the proofs and the fuzzer use that runtime: 16 inputs are 65,536 rows ([FM]
 #: Figure 13 has 7); more would take minutes and gigabytes before the first step.
 MAX_L2_INPUTS = 16
 
+#: Where each kind of meaning is declared, for the fixes.
+_WHERE = {"mode": "modes.yaml modes", "trigger": "modes.yaml triggers (an on-board trigger)",
+          "status": "monitors.yaml statuses", "channel": "monitors.yaml channels",
+          "subsystem": "monitors.yaml subsystems"}
+_WHY = {
+    "mode": "the proofs' properties, the fault responses and the simulation's GNC refer to it",
+    "trigger": "the fault response fires it to execute that mode response",
+    "status": "the assert handler reads it: false means the FSW app is stopping",
+}
+#: The type (and for statuses the polarity) a meaning needs.
+_CHANNEL_TYPES = {"since_remote": E_FLOAT, "remote_shutdown": E_BOOL, "remote_planning": E_BOOL,
+                  "remote_execution": E_BOOL}
+
 
 def backend_errors(spec: ir.Spec) -> list[Diagnostic]:
-    """Ids the runtime, the proofs and the simulation need, checked at load so a spec without
-    them is refused (exit 2, located) instead of crashing a later command."""
-    from ..runtime.step import MODE_RESPONSE_TRIGGER, REQUIRED_STATUSES
+    """Meanings the runtime, the proofs and the simulation need (:data:`.facts.REQUIRED`),
+    checked at load so a spec without them is refused (exit 2, located, with the fix) instead
+    of crashing a later command; and the meanings' ids must fit what they are used as."""
+    from .facts import REQUIRED
 
+    facts = spec.facts
     out = []
     modes_loc = spec.modes[0].loc if spec.modes else Location(spec.source)
-    for mode in BACKEND_MODES:
-        if mode not in spec.mode_ids:
-            out.append(Diagnostic(modes_loc, f"no mode {mode!r}: the runtime, the "
-                                  "proofs and the simulation use the [CONOPS] mode names "
-                                  f"({', '.join(BACKEND_MODES)})",
-                                  f"declare a mode with 'id: {mode}' (rename yours back)"))
-    trigger_ids = {t.id for t in spec.triggers}
     triggers_loc = spec.triggers[0].loc if spec.triggers else modes_loc
-    for response, trigger in MODE_RESPONSE_TRIGGER.items():
-        if trigger not in trigger_ids:
-            out.append(Diagnostic(triggers_loc, f"no trigger {trigger!r}: the fault "
-                                  f"response {response!r} fires it",
-                                  f"declare it under 'triggers' with 'id: {trigger}, source: "
-                                  "autonomous'"))
+    statuses_loc = spec.statuses[0].loc if spec.statuses else Location(spec.source)
+    have = {"mode": facts.mode, "trigger": facts.mode_response_trigger, "status": facts.status}
+    where = {"mode": modes_loc, "trigger": triggers_loc, "status": statuses_loc}
+    for kind, words in REQUIRED.items():
+        for word in words:
+            if word in have[kind]:
+                continue
+            if kind == "mode":
+                fix = (f"add 'meaning: {word}' to the mode that is {word.capitalize()} in {_WHERE[kind]}"
+                       f" (or declare a mode with 'id: {word}')")
+            elif kind == "trigger":
+                fix = (f"declare an on-board trigger with 'meaning: {word}' in {_WHERE[kind]}, e.g. "
+                       f"{{id: fr_{word}, source: autonomous, meaning: {word}}}")
+            else:
+                fix = f"add 'meaning: {word}' to the FSW App Running (Local) status in {_WHERE[kind]}"
+            out.append(Diagnostic(where[kind], f"no {kind} has meaning {word!r}: {_WHY[kind]}", fix))
+    for word in ("app", "planning", "execution"):
+        ident = facts.status.get(word)
+        if ident is not None and spec.status[ident].polarity != "working":
+            st = spec.status[ident]
+            out.append(Diagnostic(st.loc, f"status {ident!r} has meaning {word!r} but polarity "
+                                  f"{st.polarity!r}: the runtime reads true as working",
+                                  f"give it 'polarity: working', or move 'meaning: {word}' to a "
+                                  "working status"))
+    for word, want in _CHANNEL_TYPES.items():
+        ident = facts.channel.get(word)
+        if ident is not None and spec.channel[ident].type != want:
+            ch = spec.channel[ident]
+            out.append(Diagnostic(ch.loc, f"channel {ident!r} has meaning {word!r}, which the "
+                                  f"telemetry database writes as a {want}, but it is a {ch.type}",
+                                  f"declare it 'type: {want}'"))
     l2 = spec.fault_response.l2
     if len(l2.inputs) > MAX_L2_INPUTS:
         out.append(Diagnostic(l2.loc, f"the L2 table has {len(l2.inputs)} inputs; the runtime "
                               f"tabulates all 2^{len(l2.inputs)} input combinations and holds at "
                               f"most {MAX_L2_INPUTS} inputs",
                               f"use at most {MAX_L2_INPUTS} inputs ([FM] Figure 13 has 7)"))
-    status_ids = {s.id for s in spec.statuses}
-    for status in REQUIRED_STATUSES:
-        if status not in status_ids:
-            loc = spec.statuses[0].loc if spec.statuses else Location(spec.source)
-            out.append(Diagnostic(loc, f"no status {status!r}: the runtime reads it "
-                                  "(the FSW app of [FM] Table 4)", f"declare the status {status!r}"))
     return out
+
+
+def implicit_meanings(spec: ir.Spec) -> list[Diagnostic]:
+    """Ids that have a meaning only because the id is the meaning word (vocabulary.py,
+    DECISION (implicit meanings)): valid, but a rename would silently lose the meaning."""
+    return [_warn(i.loc, f"{i.kind} {i.id!r} has meaning {i.meaning!r} only because of its id",
+                  f"write 'meaning: {i.meaning}' on it ({_WHERE[i.kind]}), so renaming it keeps "
+                  "the meaning") for i in spec.facts.implicit]

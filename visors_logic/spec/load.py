@@ -26,7 +26,6 @@ from .guards import find_overlaps, symbols_for
 from .schema import OPTIONAL_KINDS, REQUIRED_KINDS, SCHEMAS
 from .yamlsource import Node, Seq, check_path, load_yaml, nonfinite, read_text_file
 
-ROLE_RESPONSES = ("send_switch", "recv_switch", "no_switch")
 # [FM] Operating Regimes: in the off-nominal regime a later fault gets a response only "if it is
 # considered a 'higher priority' fault" (strictly higher); fault_response.yaml may choose 'at_least'.
 OFFNOMINAL_GATE_DEFAULT = "higher"
@@ -311,8 +310,23 @@ class _Builder:
         self.root = root
         self.docs = {k: v[1] for k, v in docs.items()}
         self.out = Collector()
+        self.subsystems: tuple[ir.Subsystem, ...] = ()
 
     # -- helpers
+    def meanings(self, items: Seq, what: str) -> None:
+        """A meaning names one id: two ids of a kind may not declare the same meaning."""
+        seen: dict[str, Node] = {}
+        for item in items:
+            word = item.get("meaning")
+            if word is None:
+                continue
+            if word in seen:
+                self.out.error(item.at("meaning"), f"{what}s {seen[word]['id']!r} (line "
+                               f"{seen[word].at('meaning').line}) and {item['id']!r} both have "
+                               f"meaning {word!r}", f"give meaning {word!r} to one {what} only")
+            else:
+                seen[word] = item
+
     def unique(self, items: Seq, what: str, key: str = "id") -> dict[str, Node]:
         seen: dict[str, Node] = {}
         for item in items:
@@ -388,7 +402,7 @@ class _Builder:
             variables=variables, triggers=triggers, mode_transitions=transitions,
             channels=channels, statuses=statuses, monitors=monitors,
             fault_response=fault_response, fmeca=fmeca, assumptions=assumptions, link=link,
-            properties=properties,
+            properties=properties, subsystems=self.subsystems,
         )
 
     def spacecraft(self, doc: Node) -> tuple[ir.Spacecraft, ...]:
@@ -532,9 +546,18 @@ class _Builder:
         if doc.get("command_any_to_any"):
             transitions.extend(self.any_to_any(doc, list(modes), set(triggers)))
         self.check_overlaps(transitions, symbols)
+        self.meanings(doc["modes"], "mode")
+        for t in doc["triggers"]:
+            if "meaning" in t and t["source"] != "autonomous":
+                self.out.error(t.at("meaning"), f"trigger {t['id']!r} is a ground command; only "
+                               "on-board triggers have a meaning (a mode response or a GNC event)",
+                               "remove 'meaning', or make it an on-board trigger (source: autonomous)")
+        self.meanings(doc["triggers"], "trigger")
         out_modes = tuple(ir.Mode(m["id"], m.get("title", m["id"]), bool(m["nominal"]),
-                                  bool(m["maneuvers"]), m.loc) for m in doc["modes"])
-        out_triggers = tuple(ir.Trigger(t["id"], t["source"], t.get("title", t["id"]), t.loc)
+                                  bool(m["maneuvers"]), m.loc, m.get("meaning", ""))
+                          for m in doc["modes"])
+        out_triggers = tuple(ir.Trigger(t["id"], t["source"], t.get("title", t["id"]), t.loc,
+                                        t.get("meaning", ""))
                              for t in doc["triggers"])
         # One generated trigger per target mode (every target, the first mode included: the
         # ground may command any mode from any mode).
@@ -631,14 +654,31 @@ class _Builder:
                                "give a nominal value of the channel's type")
             nominal = float(c["nominal"]) if t == E.FLOAT and _fits(c["nominal"], t) else c["nominal"]
             out_channels.append(ir.Channel(c["id"], t, c.get("unit", ""), c["source"], nominal,
-                                           c.get("title", c["id"]), c.loc))
+                                           c.get("title", c["id"]), c.loc, c.get("meaning", "")))
+        self.meanings(doc["channels"], "channel")
+        self.meanings(doc["statuses"], "status")
+        declared = self.unique(doc["subsystems"], "subsystem") if "subsystems" in doc else None
+        if declared is not None:
+            self.meanings(doc["subsystems"], "subsystem")
         out_statuses = []
         for s in doc["statuses"]:
             if s["group"] == "subsystem" and ("subsystem" not in s or "error" not in s):
                 self.out.error(s.loc, f"subsystem status {s['id']!r} needs 'subsystem' and 'error'",
                                "add e.g. 'subsystem: prop, error: hw'")
+            elif declared is not None and "subsystem" in s:
+                self.ref(s, "subsystem", declared, "subsystem (declare it under 'subsystems')")
             out_statuses.append(ir.Status(s["id"], s["group"], s["polarity"], s.get("title", s["id"]),
-                                          s.get("subsystem", ""), s.get("error", ""), s.loc))
+                                          s.get("subsystem", ""), s.get("error", ""), s.loc,
+                                          s.get("meaning", "")))
+        if declared is not None:
+            self.subsystems = tuple(ir.Subsystem(n["id"], n.get("title", n["id"]), n.loc,
+                                                 n.get("meaning", "")) for n in doc["subsystems"])
+        else:  # the subsystems the subsystem statuses name, in first-seen order
+            seen: dict[str, ir.Subsystem] = {}
+            for s in doc["statuses"]:
+                if s.get("subsystem") and s["subsystem"] not in seen:
+                    seen[s["subsystem"]] = ir.Subsystem(s["subsystem"], s["subsystem"], s.at("subsystem"))
+            self.subsystems = tuple(seen.values())
         symbols: dict[str, E.Type] = {c.id: c.type for c in out_channels}
         symbols.update({s: E.BOOL for s in statuses})
         monitored: dict[str, Node] = {}

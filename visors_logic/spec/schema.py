@@ -10,6 +10,8 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from . import vocabulary as V
+
 DRAFT = "https://json-schema.org/draft/2020-12/schema"
 ID = {"type": "string", "pattern": "^[a-z][a-z0-9_]*$"}
 TEXT = {"type": "string"}
@@ -18,6 +20,12 @@ ID_LIST = {"type": "array", "items": ID}
 KIND = {"type": "string", "enum": ["autonomous", "command"]}
 NUMBER = {"type": "number"}
 SCALAR = {"type": ["boolean", "number", "string"]}
+
+
+def meaning(words: tuple[str, ...], what: str) -> dict[str, Any]:
+    """A ``meaning:`` key: which of the backends' known things this id is (vocabulary.py)."""
+    return {"type": "string", "enum": list(words),
+            "description": f"What this {what} is to the backends (proofs, runtime, simulation)."}
 
 
 def obj(properties: dict[str, Any], required: list[str], description: str = "") -> dict[str, Any]:
@@ -96,7 +104,8 @@ REGIMES = _file("regimes", {
 
 MODES = _file("modes", {
     "modes": array(obj({"id": ID, "title": TEXT, "nominal": {"type": "boolean"},
-                        "maneuvers": {"type": "boolean"}}, ["id", "nominal", "maneuvers"]), 1),
+                        "maneuvers": {"type": "boolean"},
+                        "meaning": meaning(V.MODE_MEANINGS, "mode")}, ["id", "nominal", "maneuvers"]), 1),
     "initial": ID,
     "boot_default_after_commissioning": ID,
     "variables": array(obj({
@@ -106,7 +115,8 @@ MODES = _file("modes", {
         "initial": SCALAR,
     }, ["id", "type", "initial"])),
     "triggers": array(obj({"id": ID, "source": {"type": "string", "enum": ["ground", "autonomous"]},
-                           "title": TEXT}, ["id", "source"])),
+                           "title": TEXT, "meaning": meaning(V.TRIGGER_MEANINGS, "on-board trigger")},
+                          ["id", "source"])),
     "command_any_to_any": {"type": "boolean"},
     "transitions": array(obj({
         **TRANSITION_BASE,
@@ -133,7 +143,10 @@ MONITORS = _file("monitors", {
         "source": {"type": "string", "enum": ["local", "remote"]},
         "nominal": SCALAR,
         "title": TEXT,
+        "meaning": meaning(V.CHANNEL_MEANINGS, "channel"),
     }, ["id", "type", "source", "nominal"])),
+    "subsystems": array(obj({"id": ID, "title": TEXT,
+                             "meaning": meaning(V.SUBSYSTEM_MEANINGS, "subsystem")}, ["id"])),
     "statuses": array(obj({
         "id": ID,
         "group": {"type": "string", "enum": ["subsystem", "formation", "safety"]},
@@ -141,6 +154,7 @@ MONITORS = _file("monitors", {
         "subsystem": ID,
         "error": {"type": "string", "enum": ["hw", "sw"]},
         "title": TEXT,
+        "meaning": meaning(V.STATUS_MEANINGS, "status"),
     }, ["id", "group", "polarity"]), 1),
     "monitors": array(obj({
         "status": ID,
@@ -149,13 +163,13 @@ MONITORS = _file("monitors", {
     }, ["status", "combine", "conditions"])),
 }, ["channels", "statuses", "monitors"], "Fault detection: channels, statuses, monitors")
 
-ROLE_RESPONSE = {"type": "string", "enum": ["send_switch", "recv_switch", "no_switch"]}
-MODE_RESPONSE = {"type": "string", "enum": ["revert_to_standby", "switch_to_safe", "no_mode_switch"]}
-L3_RESPONSE = {"type": "string", "enum": ["escape", "switch_to_safe", "no_mode_switch"]}
+ROLE_RESPONSE = {"type": "string", "enum": list(V.ROLE_RESPONSES)}
+MODE_RESPONSE = {"type": "string", "enum": list(V.L2_MODE_RESPONSES)}
+L3_RESPONSE = {"type": "string", "enum": list(V.L3_RESPONSES)}
 PRIORITY = {"type": "integer", "minimum": 0}
 
 FAULT_RESPONSE = _file("fault_response", {
-    "order": {"type": "array", "items": {"type": "string", "enum": ["L1", "L2", "L3"]},
+    "order": {"type": "array", "items": {"type": "string", "enum": list(V.RESPONSE_LEVELS)},
               "minItems": 3, "maxItems": 3, "uniqueItems": True},
     # [FM] Operating Regimes: a later fault gets a response only if it is a "higher priority"
     # fault; 'higher' (strictly) is the default, 'at_least' also answers equal priorities.
@@ -173,7 +187,7 @@ FAULT_RESPONSE = _file("fault_response", {
         "power_cycle_limit": {"type": "integer", "minimum": 0},
         "priority": PRIORITY,
         "rules": array(obj({"status": ID, "subsystem": ID,
-                            "action": {"type": "string", "enum": ["turn_off", "power_cycle"]}},
+                            "action": {"type": "string", "enum": list(V.L1_ACTIONS[1:])}},
                            ["status", "subsystem", "action"])),
     }, ["power_cycle_limit", "priority", "rules"]),
     "l2_table": obj({

@@ -2,6 +2,8 @@
 # [FM] Figure 8 "Payload defined nominal and off-nominal mission modes".
 # All modes exist only while the bus is in Fine Reference Point (bus.yaml hosts_software).
 kind: modes
+# `meaning:` tells the backends (proofs, runtime, simulation) which mode is which of the
+# [CONOPS] modes they refer to (visors_logic/spec/vocabulary.py); the ids are free.
 modes:
   - id: preliminary_operations
     title: "Preliminary Operations"
@@ -15,29 +17,34 @@ modes:
     # formation keeping. [CONOPS] Table 3, Figure 8.
     nominal: true
     maneuvers: true
+    meaning: standby  # what the backends call Standby: [CONOPS] Mission Modes, Table 3 (Standby)
   - id: transfer
     title: "Transfer"
     # Reconfigures Standby <-> Science over 5-10 orbits keeping >= 2 orbits of passive safety.
     # [CONOPS] Table 3, Figure 9.
     nominal: true
     maneuvers: true
+    meaning: transfer  # what the backends call Transfer: [CONOPS] Mission Modes, Table 3 (Transfer)
   - id: science
     title: "Science"
     # ~40 m at alignment, 20 m minimum cross-track, 10 orbits, one 10 s observation per orbit.
     # [CONOPS] Table 3, Figure 10, Table 1 (GNC-009/012/013).
     nominal: true
     maneuvers: true
+    meaning: science  # what the backends call Science: [CONOPS] Mission Modes, Table 3 (Science)
   - id: safe
     title: "Safe"
     # No maneuvers; non-critical subsystems powered down. Exit only by ground command, except
     # Safe -> Escape on collision risk. [FM] Nominal and Off-Nominal Mission Modes.
     nominal: false
     maneuvers: false
+    meaning: safe  # what the backends call Safe: [FM] Nominal and Off-Nominal Mission Modes (Safe)
   - id: escape
     title: "Escape"
     # Plan and execute one collision avoidance maneuver (GNC-047), then back to Safe.
     nominal: false
     maneuvers: true
+    meaning: escape  # what the backends call Escape: [FM] Figure 8; [CONOPS] Figure 12 (Escape: one CAM)
 initial: preliminary_operations
 # "after the conclusion of commissioning activities, the default mission mode on reboot will be
 # changed to Safe mode" [CONOPS] Mission Modes.
@@ -53,17 +60,19 @@ variables:
   - {id: cam_done, type: bool, initial: false}
 
 triggers:
-  # Ground commands (source: ground) and on-board events (source: autonomous).
+  # Ground commands (source: ground) and on-board events (source: autonomous). `meaning:` names
+  # the trigger each FR mode response fires ([FM] Figure 13 mode responses, Figure 12 L3) and the
+  # GNC events of [CONOPS] Mission Modes (target orbit reached, campaign done, CAM done).
   - {id: cmd_start_campaign, source: ground, title: "Ground: initiate a science campaign"}
   - {id: cmd_end_science, source: ground, title: "Ground: exit Science mode early"}
   - {id: cmd_formation_acquired, source: ground, title: "Ground: commissioning done, go to Standby"}
   - {id: cmd_resume_standby, source: ground, title: "Ground: fault addressed, return to Standby"}
-  - {id: orbit_reached, source: autonomous, title: "GNC: the Transfer's target relative orbit is attained"}
-  - {id: campaign_complete, source: autonomous, title: "GNC: commanded number of Science orbits done"}
-  - {id: fr_switch_to_safe, source: autonomous, title: "FR: mode response Switch to Safe"}
-  - {id: fr_revert_to_standby, source: autonomous, title: "FR: mode response Revert to Standby"}
-  - {id: fr_escape, source: autonomous, title: "FR: L3 response, CAM and Escape"}
-  - {id: cam_complete, source: autonomous, title: "GNC: the collision avoidance maneuver is done"}
+  - {id: orbit_reached, source: autonomous, title: "GNC: the Transfer's target relative orbit is attained", meaning: orbit_reached}
+  - {id: campaign_complete, source: autonomous, title: "GNC: commanded number of Science orbits done", meaning: campaign_complete}
+  - {id: fr_switch_to_safe, source: autonomous, title: "FR: mode response Switch to Safe", meaning: switch_to_safe}
+  - {id: fr_revert_to_standby, source: autonomous, title: "FR: mode response Revert to Standby", meaning: revert_to_standby}
+  - {id: fr_escape, source: autonomous, title: "FR: L3 response, CAM and Escape", meaning: escape}
+  - {id: cam_complete, source: autonomous, title: "GNC: the collision avoidance maneuver is done", meaning: cam_complete}
 
 # "while it is always possible to command a transition between any two modes, the transitions in
 # Figure 7 are labeled as command if the only way to make the transition is by a ground command"

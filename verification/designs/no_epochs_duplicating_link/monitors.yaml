@@ -32,11 +32,23 @@ channels:
   - {id: gnc_time_to_risk_s, type: float, unit: s, source: local, nominal: 1.0e9,
      title: "GNC-046 service: time until RN separation incl. 3-sigma drops below 5 m (1e9 = none in 24 h)"}
   # --- from the remote over the ISL (its own self-diagnosis, principle 1) ---
-  - {id: time_since_remote_msg_s, type: float, unit: s, source: remote, nominal: 0.0, title: "Time since last message from remote"}
+  # `meaning:` tells the runtime's telemetry database which channel it fills from the link:
+  # the time since the last message ([FM] Table 3 "time since last remote message"), the
+  # remote's shutdown notice ([FM] Strategy for Responding to Faults) and the statuses it
+  # shares in its state of health ([FM] Figure 10, principle 1).
+  - {id: time_since_remote_msg_s, type: float, unit: s, source: remote, nominal: 0.0, title: "Time since last message from remote", meaning: since_remote}
   - {id: remote_shutdown_notice, type: bool, source: remote, nominal: false,
-     title: "The last message from the remote was its emergency shutdown notice"}
-  - {id: remote_maneuver_planning_ok, type: bool, source: remote, nominal: true, title: "Remote's maneuver planning status"}
-  - {id: remote_maneuver_execution_ok, type: bool, source: remote, nominal: true, title: "Remote's maneuver execution status"}
+     title: "The last message from the remote was its emergency shutdown notice", meaning: remote_shutdown}
+  - {id: remote_maneuver_planning_ok, type: bool, source: remote, nominal: true, title: "Remote's maneuver planning status", meaning: remote_planning}
+  - {id: remote_maneuver_execution_ok, type: bool, source: remote, nominal: true, title: "Remote's maneuver execution status", meaning: remote_execution}
+
+# The subsystems FD diagnoses and L1 turns off or power cycles: [FM] Table 4 (Prop, ISL,
+# Science Instr.). `meaning: link` marks the inter-satellite link: a member sends no state of
+# health while it is off ([FM] Figure 10: status sharing goes over the ISL).
+subsystems:
+  - {id: prop, title: "Propulsion"}
+  - {id: isl, title: "Inter-satellite link (XLINK radio)", meaning: link}
+  - {id: science, title: "Science instrument"}
 
 statuses:
   # Subsystem statuses (local), [FM] Table 4. true = the error is present.
@@ -48,12 +60,15 @@ statuses:
   - {id: science_sw_error, group: subsystem, polarity: fault, subsystem: science, error: sw, title: "Science Instr. SW Error"}
   # Formation statuses (whole formation), [FM] Table 4, in the order of the L2 table inputs.
   # true = working (the table's 1); the monitor diagnoses the "Not Running/Not Working" fault.
-  - {id: fsw_app_local, group: formation, polarity: working, title: "FSW App Running (Local)"}
+  # `meaning:` app: the status the FSW assert handler reads (false: the app is stopping, [FM]
+  # Multi-Agent Fault Handling); planning / execution: the own statuses a member sends in its
+  # state of health, which the remote reads as its *_remote statuses ([FM] Figure 10).
+  - {id: fsw_app_local, group: formation, polarity: working, title: "FSW App Running (Local)", meaning: app}
   - {id: isl_connected, group: formation, polarity: working, title: "ISL Connected"}
   - {id: fsw_app_remote, group: formation, polarity: working, title: "FSW App Running (Remote)"}
-  - {id: maneuver_planning_local, group: formation, polarity: working, title: "Maneuver Planning Working (Local)"}
+  - {id: maneuver_planning_local, group: formation, polarity: working, title: "Maneuver Planning Working (Local)", meaning: planning}
   - {id: maneuver_planning_remote, group: formation, polarity: working, title: "Maneuver Planning Working (Remote)"}
-  - {id: maneuver_execution_local, group: formation, polarity: working, title: "Maneuver Execution Working (Local)"}
+  - {id: maneuver_execution_local, group: formation, polarity: working, title: "Maneuver Execution Working (Local)", meaning: execution}
   - {id: maneuver_execution_remote, group: formation, polarity: working, title: "Maneuver Execution Working (Remote)"}
   # Formation safety (L3): "imminent collision / passive safety violation" [FM] Figure 11.
   - {id: collision_risk, group: safety, polarity: fault, title: "Collision risk (passive safety violation)"}
