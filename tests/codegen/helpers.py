@@ -11,7 +11,8 @@ from typing import Any, Mapping, Sequence
 
 from visors_logic.codegen.model import ACTIONS, LEVELS, MODE_RESPONSES, ROLE_RESPONSES, Model
 
-STRICT = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"]
+# The flags issue 13 asks of flight-grade C; every compile of the generated C in the tests uses them.
+STRICT = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wconversion", "-Wshadow"]
 
 
 def import_file(path: Path, name: str):
@@ -40,7 +41,7 @@ def compile_c(sources: Sequence[Path], out: Path, flags: Sequence[str] = (), sha
 def header_defines(text: str) -> dict[str, int]:
     """#define NAME <int> and enum constants NAME = <int> of a generated header."""
     out = {}
-    for name, value in re.findall(r"^#define (\w+) (-?\d+)\b", text, re.M):
+    for name, value in re.findall(r"^#define (\w+) (-?\d+)u?\b", text, re.M):
         out[name] = int(value)
     for name, value in re.findall(r"^\s+(\w+) = (\d+),?$", text, re.M):
         out[name] = int(value)

@@ -63,7 +63,7 @@ def test_fpp_is_well_formed_and_declares_every_column(generated, model):
             value = _parse_default(default, elem, enums)
             assert len(value) == size, name
         else:
-            assert typ in enums or typ in ("U32", "F64"), (name, typ)
+            assert typ in enums or typ in ("U8", "I32", "F64"), (name, typ)
     # Special ports a component with parameters needs.
     for port in ("command recv port", "command reg port", "command resp port", "param get port", "param set port"):
         assert fpp.count(port) == 2
@@ -72,12 +72,13 @@ def test_fpp_is_well_formed_and_declares_every_column(generated, model):
 def test_json_is_the_fprime_prm_write_shape_with_the_fpp_defaults(generated, model):
     fpp, data, md = _read(generated, model)
     enums, _, arrays, params = _fpp_model(fpp)
-    assert set(data) == {fprime.FD_INSTANCE, fprime.FR_INSTANCE}
+    fd_name, fr_name = fprime.instance_names(fprime.default_deployment(model))
+    assert set(data) == {fd_name, fr_name} == {"VisorsDeployment.faultDetection", "VisorsDeployment.faultResponse"}
     for instance, values in data.items():
         assert isinstance(values, dict)
         for name, value in values.items():
             comp, typ, default = params[name]
-            assert (instance == fprime.FD_INSTANCE) == (comp == "FaultDetection")
+            assert (instance == fd_name) == (comp == "FaultDetection")
             element = arrays[typ][1] if typ in arrays else typ
             assert _parse_default(default, element, enums) == value, name
             assert f"`{name}`" in md  # documented
@@ -86,7 +87,7 @@ def test_json_is_the_fprime_prm_write_shape_with_the_fpp_defaults(generated, mod
 
 def test_values_are_the_spec(generated, model, visors_spec):
     _, data, _ = _read(generated, model)
-    fd, fr = data[fprime.FD_INSTANCE], data[fprime.FR_INSTANCE]
+    fd, fr = (data[n] for n in fprime.instance_names(fprime.default_deployment(model)))
     conds = [(m.status, c) for m in visors_spec.monitors for c in m.conditions]
     assert fd["FD_STATUS"] == [upper(s) for s, _ in conds]
     assert fd["FD_CHANNEL"] == [upper(c.channel) for _, c in conds]

@@ -104,7 +104,8 @@ def test_cli_default_out_dir_and_backend_selection(repo, tmp_path, monkeypatch, 
                  "-q"]) == 0
     assert not (elsewhere / "generated").exists()
     made = sorted(_files(project / "generated" / "visors"))
-    assert made == ["README.md", "fprime/PARAMETERS.md", "fprime/VisorsFaultManagement.fpp",
+    assert made == ["README.md", "fprime/FrameworkStubs.fpp", "fprime/PARAMETERS.md",
+                    "fprime/VisorsDeploymentTopology.fpp", "fprime/VisorsFaultManagement.fpp",
                     "fprime/visors_params.json", "python/visors_logic_tables.py"]
 
 

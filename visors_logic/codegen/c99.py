@@ -13,8 +13,20 @@ the FPP enums of :mod:`.fprime`, and the functions that read them:
 * ``<p>_regime_fire``, ``<p>_bus_fire``, ``<p>_role_switch_accepted``;
 * ``<p>_fd_reset`` / ``<p>_fd_step`` - FD with the runtime's persistence semantics.
 
-No dynamic memory, no recursion, no floating point outside FD thresholds and guard arithmetic;
-builds with ``gcc -std=c99 -Wall -Wextra -Werror -pedantic``.
+No dynamic memory, no recursion, no floating point outside FD thresholds and guard arithmetic.
+Flight-grade (issue 13, checked by tests/codegen/test_c99_flight.py):
+
+* every index read from a parameter table is bounds-checked with a defined fallback (see
+  ``FALLBACKS`` below; an uplinked parameter out of range never reads out of bounds);
+* builds with ``-std=c99 -Wall -Wextra -Werror -pedantic -Wconversion -Wshadow`` on gcc and clang;
+* no MISRA C:2012 *required* finding from cppcheck's MISRA addon. Advisory findings that remain,
+  kept on purpose: 2.4 / 2.5 (unused tag / macro: the header declares the whole vocabulary for
+  the component that includes it), 8.7 (external linkage for tables a component reads), 12.1
+  (precedence made explicit would hurt the generated guards' legibility), 15.5 (early returns
+  in the table scans).
+
+A spec feature the tables cannot hold (a general monitor ``when:``, ``auto_switch``,
+``holding``, the L3 ``active_override``) is refused with its file:line, not approximated.
 """
 from __future__ import annotations
 
@@ -48,6 +60,44 @@ def base(model: Model) -> str:
 
 def relpaths(model: Model) -> tuple[str, str]:
     return f"c/{base(model)}.h", f"c/{base(model)}.c"
+
+
+#: What the C does with a parameter entry out of its range (also in the generated header).
+FALLBACKS = (
+    "A table count above the compiled capacity (l1_n_rules, l2_n_rows, n_rows) is clamped to it.",
+    "FR scalars out of range (order entries, gate, l3_status, l3_if_active, l3_if_passive) fall "
+    "back to the spec's value in <p>_fr_default_tables.",
+    "An L1 rule whose status, subsystem or action is out of range never applies.",
+    "An L2 cell other than 0 (not working) and 1 (working) is irrelevant ('-'); an L2 role or "
+    "mode response out of range reads as no_switch / no_mode_switch.",
+    "An FD row whose signal or comparison is out of range never holds; one whose status is out "
+    "of range never holds and diagnoses nothing (the rows of its monitor on either side of it "
+    "then diagnose as two monitors, the later one last); a combination other than AND is OR.",
+)
+
+
+def feature_problems(model: Model) -> list[str]:
+    """The spec features the parallel-array tables (C, F Prime) cannot hold, each with the
+    file:line of its YAML, so ``generate`` refuses rather than approximating them."""
+    fr = model.fr
+    out = []
+    if fr.l3.active_override is not None:
+        out.append(f"{_at(fr.l3.loc)}the L3 active_override '{fr.l3.active_override_text}' is an expression "
+                   "over the member's state; the FR parameter tables hold no expressions. Remove it, or "
+                   "generate only the python, markdown and graphviz backends (--backend) for this spec")
+    if fr.auto_switch is not None:
+        out.append(f"{_at(fr.auto_switch.loc)}the auto_switch (role {fr.auto_switch.role!r}, when "
+                   f"'{fr.auto_switch.when_text}') is step-level logic the generated C/F Prime tables do not "
+                   "implement. Remove it, or generate only the python, markdown and graphviz backends")
+    if fr.holding is not None:
+        out.append(f"{_at(fr.holding.loc)}the holding period (ends at {fr.holding.event!r}) is step-level "
+                   "logic the generated C/F Prime tables do not implement. Remove it, or generate only the "
+                   "python, markdown and graphviz backends")
+    return out
+
+
+def _at(loc) -> str:
+    return f"{loc}: " if getattr(loc, "file", "") else ""
 
 
 # ---------------------------------------------------------------- expressions -> C
@@ -104,7 +154,7 @@ class CSource:
 # ---------------------------------------------------------------- generation
 
 def generate(model: Model) -> dict[str, str]:
-    problems = model.vocabulary_problems() + model.table_feature_problems() + model.fd_table_problems()
+    problems = model.vocabulary_problems() + feature_problems(model) + model.fd_table_problems()
     if len(model.regimes) > 32:
         problems.append(f"{len(model.regimes)} regimes: the C transition table holds regime sets as "
                         "32-bit masks")
@@ -124,6 +174,12 @@ def generate(model: Model) -> dict[str, str]:
     writer = _Writer(model)
     h_path, c_path = relpaths(model)
     return {h_path: writer.header(), c_path: writer.source()}
+
+
+def _mask(bits: Sequence[int], names: Sequence[str]) -> str:
+    """A 32-bit set as an unsigned literal (no shifts of enum constants: MISRA C:2012 10.1)."""
+    value = sum(1 << b for b in bits)
+    return f"0x{value:08x}u" + (f" /* {' | '.join(names)} */" if names else "")
 
 
 def _array(ctype: str, name: str, values: Sequence[str], per_line: int = 8, static: bool = False,
@@ -227,7 +283,7 @@ class _Writer:
             for i, name in enumerate(names):
                 L.append(f"    {prefix}{upper(name)} = {i + first}" + ("," if i < len(names) - 1 else ""))
             L.append("};")
-            L.append(f"#define {count} {len(names)}")
+            L.append(f"#define {count} {len(names)}u")
             L.append("")
 
         enum("Mission modes", f"{P}MODE_", m.modes, f"{P}N_MODES")
@@ -260,7 +316,7 @@ class _Writer:
              f"{P}N_SUBSYSTEMS")
         enum("FD signals: telemetry channels, then statuses (a monitor may read a status)",
              f"{P}SIGNAL_", m.signals, f"{P}N_SIGNALS")
-        L.append(f"#define {P}N_CHANNELS {len(m.channels)}")
+        L.append(f"#define {P}N_CHANNELS {len(m.channels)}u")
         L.append("")
         enum("FR levels", f"{P}LEVEL_", LEVELS, f"{P}N_LEVELS")
         enum("Role responses", f"{P}ROLE_RESPONSE_", ROLE_RESPONSES, f"{P}N_ROLE_RESPONSES")
@@ -275,16 +331,19 @@ class _Writer:
         enum("Trigger origins", f"{P}ORIGIN_", ORIGINS, f"{P}N_ORIGINS")
         enum("Transition kinds", f"{P}KIND_", KINDS, f"{P}N_KINDS")
         n_inputs = len(m.fr.l2.inputs)
-        w([f"#define {P}L2_N_INPUTS {n_inputs}",
-           f"#define {P}L2_N_ROWS {len(m.fr.l2.rows)}",
-           f"#define {P}L1_N_RULES {len(m.fr.l1.rules)}",
-           f"#define {P}FD_N_ROWS {len(m.fd_rows)}",
-           f"#define {P}FD_MAX_ROWS {max(len(m.fd_rows), 1)}  /* capacity of {p}fd_state_t */",
+        w([f"#define {P}L2_N_INPUTS {n_inputs}u",
+           f"#define {P}L2_N_ROWS {len(m.fr.l2.rows)}u",
+           f"#define {P}L1_N_RULES {len(m.fr.l1.rules)}u",
+           f"#define {P}FD_N_ROWS {len(m.fd_rows)}u",
+           f"#define {P}FD_MAX_ROWS {max(len(m.fd_rows), 1)}u  /* capacity of {p}fd_state_t */",
            f"#define {P}FD_PERIOD_S {float_text(spec.fd_period_s)}",
-           f"#define {P}N_MODE_TRANSITIONS {len(spec.mode_transitions)}",
-           f"#define {P}N_REGIME_TRANSITIONS {len(spec.regime_transitions)}",
-           f"#define {P}N_BUS_TRANSITIONS {len(spec.bus.transitions)}",
+           f"#define {P}N_MODE_TRANSITIONS {len(spec.mode_transitions)}u",
+           f"#define {P}N_REGIME_TRANSITIONS {len(spec.regime_transitions)}u",
+           f"#define {P}N_BUS_TRANSITIONS {len(spec.bus.transitions)}u",
            f"#define {P}NO_TRANSITION (-1)",
+           "",
+           "/* Parameter entries out of range (an uplinked table is never trusted): */",
+           *[f"/*  - {line.replace('<p>', p)} */" for line in FALLBACKS],
            ""])
         w(["/* The result of one FR call (fields as visors_logic.Decision). */",
            "typedef struct {",
@@ -402,10 +461,8 @@ class _Writer:
         add("bool", "regime_reset_episode_priority",
             ["true" if "episode_priority" in r.reset_on_entry else "false" for r in spec.regimes],
             "entering the regime resets the episode priority to -1")
-        masks = []
-        for r in spec.regimes:
-            bits = [f"(1u << {P}VAR_{upper(v)})" for v in m.variables if v in r.reset_on_entry]
-            masks.append(" | ".join(bits) if bits else "0u")
+        masks = [_mask([i for i, v in enumerate(m.variables) if v in r.reset_on_entry],
+                       [f"{P}VAR_{upper(v)}" for v in m.variables if v in r.reset_on_entry]) for r in spec.regimes]
         add("uint32_t", "regime_reset_vars", masks, "entering the regime resets these variables to their initial value")
         add("int32_t", "var_initial", [self.var_value(v.id, v.initial) for v in spec.variables],
             "initial value of each mode variable")
@@ -444,10 +501,8 @@ class _Writer:
         add("uint8_t", "mt_target", [f"{P}MODE_{upper(t.target)}" for t in ts], "mode transitions: target")
         add("uint8_t", "mt_trigger", [f"{P}TRIGGER_{upper(t.trigger)}" for t in ts], "mode transitions: trigger")
         add("uint8_t", "mt_kind", [f"{P}KIND_{upper(t.kind)}" for t in ts], "mode transitions: kind")
-        masks = []
-        for t in ts:
-            bits = [f"(1u << {P}REGIME_{upper(r)})" for r in m.regimes if r in t.regimes]
-            masks.append(" | ".join(bits) if bits else "0u")
+        masks = [_mask([i for i, r in enumerate(m.regimes) if r in t.regimes],
+                       [f"{P}REGIME_{upper(r)}" for r in m.regimes if r in t.regimes]) for t in ts]
         add("uint32_t", "mt_regimes", masks, "mode transitions: regimes where an autonomous edge may fire")
         add("uint8_t", "mt_guard", [str(self.guard_of.get(t.id, 0)) for t in ts],
             "mode transitions: guard number (0: none)")
@@ -534,58 +589,86 @@ class _Writer:
            f"    d->mode_response = {P}MODE_RESPONSE_NO_MODE_SWITCH;",
            "    d->subsystem = -1;", f"    d->action = {P}ACTION_NONE;", "    d->priority = -1;",
            "    d->gated = false;", "}", "",
+           "/* An FR scalar parameter, or the spec's value when it is out of range. */",
+           f"static uint8_t {p}in_range(uint8_t value, uint32_t count, uint8_t fallback)", "{",
+           "    return ((uint32_t)value < count) ? value : fallback;", "}", "",
            f"static bool {p}try_l3(const {p}fr_tables_t *t, const bool *statuses, uint8_t role, {p}decision_t *out)",
            "{",
-           "    if (!statuses[t->l3_status]) {", "        return false;", "    }",
-           f"    out->level = {P}LEVEL_L3;", f"    out->rule_level = {P}LEVEL_L3;", "    out->rule = 0;",
-           f"    out->mode_response = (role == {P}ACTIVE_ROLE) ? t->l3_if_active : t->l3_if_passive;",
-           "    out->priority = t->l3_priority;", "    return true;", "}", "",
+           f"    const {p}fr_tables_t *d = &{p}fr_default_tables;",
+           f"    const uint8_t status = {p}in_range(t->l3_status, {P}N_STATUSES, d->l3_status);",
+           "    bool fired = false;",
+           "    if (statuses[status]) {",
+           f"        out->level = {P}LEVEL_L3;", f"        out->rule_level = {P}LEVEL_L3;", "        out->rule = 0;",
+           f"        if (role == {P}ACTIVE_ROLE) {{",
+           f"            out->mode_response = {p}in_range(t->l3_if_active, {P}N_MODE_RESPONSES, d->l3_if_active);",
+           "        } else {",
+           f"            out->mode_response = {p}in_range(t->l3_if_passive, {P}N_MODE_RESPONSES, d->l3_if_passive);",
+           "        }",
+           "        out->priority = t->l3_priority;", "        fired = true;", "    }",
+           "    return fired;", "}", "",
            f"static bool {p}try_l1(const {p}fr_tables_t *t, const bool *statuses, const bool *subsystem_on,",
            f"    const uint8_t *power_cycles, {p}decision_t *out)",
-           "{", "    uint32_t k;",
-           "    for (k = 0u; k < t->l1_n_rules; ++k) {",
+           "{",
+           f"    const uint32_t n = (t->l1_n_rules < {P}L1_N_RULES) ? t->l1_n_rules : {P}L1_N_RULES;",
+           "    uint32_t k;",
+           "    bool found = false;",
+           "    for (k = 0u; (k < n) && !found; ++k) {",
+           "        const uint8_t status = t->l1_status[k];",
            "        const uint8_t sub = t->l1_subsystem[k];",
            "        const uint8_t action = t->l1_action[k];",
-           "        if (statuses[t->l1_status[k]] && subsystem_on[sub] &&",
-           f"            (action == {P}ACTION_TURN_OFF || power_cycles[sub] < t->l1_power_cycle_limit)) {{",
+           f"        const bool valid = ((uint32_t)status < {P}N_STATUSES) && ((uint32_t)sub < {P}N_SUBSYSTEMS)",
+           f"            && ((action == {P}ACTION_TURN_OFF) || (action == {P}ACTION_POWER_CYCLE));",
+           "        if (valid && statuses[status] && subsystem_on[sub] &&",
+           f"            ((action == {P}ACTION_TURN_OFF) || (power_cycles[sub] < t->l1_power_cycle_limit))) {{",
            f"            out->level = {P}LEVEL_L1;", f"            out->rule_level = {P}LEVEL_L1;",
-           "            out->rule = (int32_t)k;", "            out->subsystem = sub;",
-           "            out->action = action;", "            out->priority = t->l1_priority;",
-           "            return true;", "        }", "    }", "    return false;", "}", "",
+           "            out->rule = (int32_t)k;", "            out->subsystem = (int32_t)sub;",
+           "            out->action = (int32_t)action;", "            out->priority = t->l1_priority;",
+           "            found = true;", "        }", "    }", "    return found;", "}", "",
            "/* First matching row. With every input working there is no formation fault and",
            " * nothing to respond to, whichever row matches. Cells other than 0 and 1 are",
            " * irrelevant ('-'). */",
            f"static bool {p}try_l2(const {p}fr_tables_t *t, const bool *statuses, uint8_t role, {p}decision_t *out)",
            "{",
-           f"    bool bit[{P}L2_N_INPUTS];", "    bool all_working = true;", "    uint32_t i;", "    uint32_t r;",
+           f"    const uint32_t n = (t->l2_n_rows < {P}L2_N_ROWS) ? t->l2_n_rows : {P}L2_N_ROWS;",
+           f"    bool bit[{P}L2_N_INPUTS];", "    bool all_working = true;", "    bool found = false;",
+           "    uint32_t i;", "    uint32_t r;",
            f"    for (i = 0u; i < {P}L2_N_INPUTS; ++i) {{",
            f"        bit[i] = statuses[{p}l2_input_status[i]];", "        all_working = all_working && bit[i];",
            "    }",
-           "    if (all_working) {", "        return false;", "    }",
-           "    for (r = 0u; r < t->l2_n_rows; ++r) {",
+           "    for (r = 0u; (r < n) && !all_working && !found; ++r) {",
            "        bool match = true;",
-           f"        for (i = 0u; i < {P}L2_N_INPUTS && match; ++i) {{",
+           f"        for (i = 0u; (i < {P}L2_N_INPUTS) && match; ++i) {{",
            "            const uint8_t cell = t->l2_in[i][r];",
            f"            if (cell == {P}L2_CELL_NOT_WORKING) {{",
            "                match = !bit[i];",
            f"            }} else if (cell == {P}L2_CELL_WORKING) {{",
-           "                match = bit[i];", "            }", "        }",
+           "                match = bit[i];",
+           "            } else {",
+           "                /* irrelevant ('-'), and any other value: the input does not decide */",
+           "            }", "        }",
            "        if (match) {",
+           f"            const uint8_t role_response = (role == {P}ACTIVE_ROLE) ? t->l2_if_active[r]",
+           "                                                                  : t->l2_if_passive[r];",
            f"            out->level = {P}LEVEL_L2;", f"            out->rule_level = {P}LEVEL_L2;",
-           "            out->rule = t->l2_row_number[r];",
-           f"            out->role_response = (role == {P}ACTIVE_ROLE) ? t->l2_if_active[r] : t->l2_if_passive[r];",
-           "            out->mode_response = t->l2_mode[r];", "            out->priority = t->l2_priority[r];",
-           "            return true;", "        }", "    }", "    return false;", "}", "",
+           "            out->rule = (int32_t)t->l2_row_number[r];",
+           f"            out->role_response = (int32_t){p}in_range(role_response, {P}N_ROLE_RESPONSES,",
+           f"                (uint8_t){P}ROLE_RESPONSE_NO_SWITCH);",
+           f"            out->mode_response = (int32_t){p}in_range(t->l2_mode[r], {P}N_MODE_RESPONSES,",
+           f"                (uint8_t){P}MODE_RESPONSE_NO_MODE_SWITCH);",
+           "            out->priority = t->l2_priority[r];",
+           "            found = true;", "        }", "    }", "    return found;", "}", "",
            f"void {p}fr_decide(const {p}fr_tables_t *t, const bool statuses[{P}N_STATUSES],",
            f"    uint8_t role, uint8_t regime, const bool subsystem_on[{P}N_SUBSYSTEMS],",
            f"    const uint8_t power_cycles[{P}N_SUBSYSTEMS], int32_t episode_priority,",
            f"    {p}decision_t *out)",
            "{", "    uint32_t k;", "    bool found = false;",
            f"    {p}decision_clear(out);",
-           f"    if (regime >= {P}N_REGIMES || !{p}regime_fault_response[regime]) {{",
+           f"    if ((regime >= {P}N_REGIMES) || !{p}regime_fault_response[regime]) {{",
            "        return;", "    }",
-           "    for (k = 0u; k < 3u && !found; ++k) {",
-           "        switch (t->order[k]) {",
+           "    for (k = 0u; (k < 3u) && !found; ++k) {",
+           "        const uint8_t level = t->order[k];",
+           f"        switch (((level >= (uint8_t){P}LEVEL_L1) && (level <= (uint8_t){P}LEVEL_L3)) ? level",
+           f"                : {p}fr_default_tables.order[k]) {{",
            f"        case {P}LEVEL_L3:", f"            found = {p}try_l3(t, statuses, role, out);",
            "            break;",
            f"        case {P}LEVEL_L1:",
@@ -593,8 +676,9 @@ class _Writer:
            f"        case {P}LEVEL_L2:", f"            found = {p}try_l2(t, statuses, role, out);",
            "            break;",
            "        default:", "            break;", "        }", "    }",
-           f"    if (found && {p}regime_gated[regime] && out->level != {P}LEVEL_L3) {{ /* L3 is never gated */",
-           f"        const bool passes = (t->gate == {P}GATE_HIGHER) ? (out->priority > episode_priority)",
+           f"    if (found && {p}regime_gated[regime] && (out->level != {P}LEVEL_L3)) {{ /* L3 is never gated */",
+           f"        const uint8_t gate = {p}in_range(t->gate, {P}N_GATES, {p}fr_default_tables.gate);",
+           f"        const bool passes = (gate == {P}GATE_HIGHER) ? (out->priority > episode_priority)",
            "                                                    : (out->priority >= episode_priority);",
            "        if (!passes) {", f"            out->level = {P}LEVEL_NONE;", "            out->gated = true;",
            "        }", "    }", "}", ""])
@@ -633,16 +717,18 @@ class _Writer:
            f"    return {P}NO_TRANSITION;", "}", "",
            "/* ---------------------------------------------------------------- regimes, bus, roles */", "",
            f"int32_t {p}regime_fire(uint8_t *regime, uint8_t trigger)", "{",
-           "    int32_t i;",
-           f"    for (i = {P}N_REGIME_TRANSITIONS - 1; i >= 0; --i) {{ /* the last declared edge wins */",
-           f"        if ({p}rt_source[i] == *regime && {p}rt_trigger[i] == trigger) {{",
-           f"            *regime = {p}rt_target[i];", "            return i;", "        }", "    }",
+           "    uint32_t n;",
+           f"    for (n = {P}N_REGIME_TRANSITIONS; n > 0u; --n) {{ /* the last declared edge wins */",
+           "        const uint32_t i = n - 1u;",
+           f"        if (({p}rt_source[i] == *regime) && ({p}rt_trigger[i] == trigger)) {{",
+           f"            *regime = {p}rt_target[i];", "            return (int32_t)i;", "        }", "    }",
            f"    return {P}NO_TRANSITION;", "}", "",
            f"int32_t {p}bus_fire(uint8_t *bus, uint8_t trigger)", "{",
-           "    int32_t i;",
-           f"    for (i = {P}N_BUS_TRANSITIONS - 1; i >= 0; --i) {{ /* the last declared edge wins */",
-           f"        if ({p}bt_source[i] == *bus && {p}bt_trigger[i] == trigger) {{",
-           f"            *bus = {p}bt_target[i];", "            return i;", "        }", "    }",
+           "    uint32_t n;",
+           f"    for (n = {P}N_BUS_TRANSITIONS; n > 0u; --n) {{ /* the last declared edge wins */",
+           "        const uint32_t i = n - 1u;",
+           f"        if (({p}bt_source[i] == *bus) && ({p}bt_trigger[i] == trigger)) {{",
+           f"            *bus = {p}bt_target[i];", "            return (int32_t)i;", "        }", "    }",
            f"    return {P}NO_TRANSITION;", "}", "",
            f"static bool {p}accept_when(uint8_t mode, uint8_t role, uint8_t regime, const int32_t *vars,",
            "    const bool *statuses)", "{",
@@ -686,18 +772,22 @@ class _Writer:
            "    uint32_t r;", "    uint32_t i;", "    bool acc = false;", "    bool changed = false;",
            "    for (r = 0u; r < n; ++r) {",
            "        const uint8_t status = t->status[r];",
+           "        const uint8_t signal = t->signal[r];",
            "        const bool first = (r == 0u) || (t->status[r - 1u] != status);",
-           "        const bool last = (r + 1u >= n) || (t->status[r + 1u] != status);",
+           "        const bool last = ((r + 1u) >= n) || (t->status[r + 1u] != status);",
+           f"        const bool valid = ((uint32_t)signal < {P}N_SIGNALS) && ((uint32_t)status < {P}N_STATUSES);",
            "        bool fired = false;",
-           f"        if ({p}fd_holds(t->compare[r], values[t->signal[r]], t->threshold[r])) {{",
+           f"        if (valid && {p}fd_holds(t->compare[r], values[signal], t->threshold[r])) {{",
+           "            uint32_t held;",
            "            if (state->run[r] < UINT32_MAX) {", "                state->run[r] += 1u;", "            }",
+           "            held = state->run[r] - 1u;",
            "            /* held on every sample for at least the persistence (as the runtime) */",
-           "            fired = ((double)(state->run[r] - 1u) * period_s + 1e-9 >= t->persistence_s[r]);",
+           "            fired = ((((double)held * period_s) + 1e-9) >= t->persistence_s[r]);",
            "        } else {", "            state->run[r] = 0u;", "        }",
            "        if (first) {", "            acc = fired;",
            f"        }} else if (t->combine[r] == {P}COMBINE_AND) {{", "            acc = acc && fired;",
            "        } else {", "            acc = acc || fired;", "        }",
-           "        if (last) {",
+           f"        if (last && ((uint32_t)status < {P}N_STATUSES)) {{",
            f"            const bool value = {p}status_working[status] ? !acc : acc;",
            "            statuses[status] = value;",
            f"            values[{P}N_CHANNELS + status] = value ? 1.0 : 0.0;",

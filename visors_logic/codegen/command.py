@@ -30,6 +30,10 @@ def register(subparsers) -> None:
                    help=f"generate only this backend (repeatable; one of {', '.join(BACKENDS)}; default all; "
                         f"{', '.join(OPTIONAL_BACKENDS)} only on request)")
     p.add_argument("--no-svg", action="store_true", help="write the DOT files but do not run Graphviz")
+    p.add_argument("--fprime-deployment", default=None, metavar="NAME",
+                   help="F Prime deployment (FPP module and deployment topology) of the example topology; "
+                        "the params JSON names its instances NAME.faultDetection / NAME.faultResponse, as "
+                        "in the dictionary fpp-to-dict makes (default: <Spec>Deployment)")
     p.add_argument("--check", action="store_true",
                    help="write nothing; exit 1 if any file in DIR differs from what would be generated")
     # default SUPPRESS: `visors-logic --quiet generate ...` (the global flag) is not overridden
@@ -55,11 +59,19 @@ def cmd_generate(args) -> int:
     from .generate import generate
     from .model import CodegenError
 
+    if args.fprime_deployment is not None:
+        from ..errors import UsageError
+        from .fprime import deployment_problem
+
+        problem = deployment_problem(args.fprime_deployment)
+        if problem:
+            raise UsageError(f"--fprime-deployment: {problem}")
     spec = load_spec(args.spec_dir)
     out = args.out if args.out is not None else default_out(args.spec_dir, spec.name)
     backends = tuple(dict.fromkeys(args.backend)) if args.backend else BACKENDS
     try:
-        result = generate(spec, out, backends, svg=not args.no_svg, check=args.check)
+        result = generate(spec, out, backends, svg=not args.no_svg, check=args.check,
+                          fprime_deployment=args.fprime_deployment)
     except CodegenError as exc:
         print(f"visors-logic: error: {exc.render()}\nnothing was written", file=sys.stderr)
         return EXIT_INVALID

@@ -11,17 +11,30 @@ Outputs (under ``fprime/``):
 * ``<Module>FaultManagement.fpp`` - enums for the table vocabularies, one FPP ``array`` type per
   column shape, and two passive components whose ``param`` specifiers carry the spec's values
   as defaults: ``FaultDetection`` (FD monitor columns) and ``FaultResponse`` (L1, L2, L3);
+* ``<Deployment>Topology.fpp`` - an example deployment topology with one instance of each
+  component, so ``fpp-to-dict`` makes the F´ JSON dictionary the parameter tools read;
+* ``FrameworkStubs.fpp`` - the few F´ framework definitions (``Fw`` ports and types, framework
+  type aliases) the model uses, for checking it outside an F´ project; an F´ build uses the
+  framework's own and leaves this file out;
 * ``<name>_params.json`` - the same values in the shape ``fprime-prm-write`` reads:
-  ``{component instance: {parameter: value}}``, arrays as JSON lists, enum constants as strings
+  ``{deployment.instance: {parameter: value}}``, arrays as JSON lists, enum constants as strings
   (fprime-gds ``fprime-prm-write`` "JSON file reference");
 * ``PARAMETERS.md`` - how each parameter maps to the spec.
+
+Checked by the real tools (tests/codegen/test_fprime_tools.py): ``fpp-check`` accepts the three
+FPP files, ``fpp-to-dict`` makes a dictionary from them, and ``fprime-prm-write dat`` /
+``fprime-prm-decode`` round-trip the JSON through a PrmDb ``.dat`` file unchanged. Integer
+types are those of the C structs in ``c/`` (enums ``U8`` = ``uint8_t``, priorities ``I32`` =
+``int32_t``, ``L1_POWER_CYCLE_LIMIT`` and row numbers ``U8`` = ``uint8_t``, ``F64`` = ``double``).
 
 FPP syntax used (FPP spec): ``array A = [n] T default [...]``, ``enum E: U8 { ... } default X``,
 ``param NAME: T default expr``, special ports for parameters and commands.
 """
 from __future__ import annotations
 
+import dataclasses
 import json
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -48,6 +61,36 @@ FD_COMPONENT = "FaultDetection"
 FR_COMPONENT = "FaultResponse"
 FD_INSTANCE = "faultDetection"
 FR_INSTANCE = "faultResponse"
+FD_BASE_ID = 0x1000  # base ids of the instances in the example topology
+FR_BASE_ID = 0x2000
+FRAMEWORK_RELPATH = "fprime/FrameworkStubs.fpp"
+
+# FPP reserved words (FPP spec, "Lexical Elements"): a deployment may not be named one.
+FPP_KEYWORDS = frozenset("""
+    F32 F64 I16 I32 I64 I8 U16 U32 U64 U8 action active activity always array assert async at
+    base block bool change choice command component connections constant container cpu default
+    deployment diagnostic dictionary do drop else enter entry enum event exit external false
+    fatal format get group guard guarded health high hook id if import include initial input
+    instance interface internal locate low machine match module omit on opcode orange output
+    packet packets param passive phase port priority private product queue queued record recv
+    red ref reg request resp save serial set severity signal size stack state string struct
+    sync telemetry text throttle time topology true type unmatched update warning with yellow
+""".split())
+
+
+def default_deployment(model: Model) -> str:
+    """The module and deployment topology of the example topology (``generate --fprime-deployment``)."""
+    return f"{camel(model.name)}Deployment"
+
+
+def deployment_problem(name: str) -> str | None:
+    """Why ``name`` cannot name an FPP deployment, or None."""
+    if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
+        return (f"F´ deployment name {name!r} is not an FPP identifier (letters, digits and _, "
+                "not starting with a digit)")
+    if name in FPP_KEYWORDS:
+        return f"F´ deployment name {name!r} is an FPP keyword; pick another name"
+    return None
 
 
 def relpaths(model: Model) -> tuple[str, str, str]:
@@ -56,15 +99,20 @@ def relpaths(model: Model) -> tuple[str, str, str]:
             "fprime/PARAMETERS.md")
 
 
+def topology_relpath(deployment: str) -> str:
+    return f"fprime/{deployment}Topology.fpp"
+
+
 @dataclass(frozen=True)
 class Param:
     component: str
     name: str
     type: str            # FPP type name
-    element: str         # element kind: enum name, 'F64', 'U8', 'U32', 'I32'
+    element: str         # element kind: enum name, 'F64', 'U8', 'I32'
     value: Any           # list for arrays, scalar otherwise (JSON form: enum constants as names)
     source: str          # where the value comes from in the spec
     meaning: str
+    c_field: str = ""    # where the C keeps it: '<struct>.<field>' of c/<name>_logic.h, or 'arg:<name>'
 
     @property
     def is_array(self) -> bool:
@@ -110,7 +158,8 @@ class _Params:
             ("L2CellColumn", "L2_ROWS", "L2Cell", "L2 input column (one formation status)"),
             ("L2RoleColumn", "L2_ROWS", "RoleResponse", "L2 output column: role response"),
             ("L2ModeColumn", "L2_ROWS", "ModeResponse", "L2 output column: mode response"),
-            ("L2NumberColumn", "L2_ROWS", "U32", "L2 column of numbers (row numbers, priorities)"),
+            ("L2PriorityColumn", "L2_ROWS", "I32", "L2 column: priority of each row's response"),
+            ("L2RowNumberColumn", "L2_ROWS", "U8", "L2 column: row number as printed"),
             ("LevelOrder", "FR_LEVELS", "Level", "Deconfliction order of the response levels, highest first"),
         ]
         self.params: list[Param] = []
@@ -147,7 +196,7 @@ class _Params:
                   "fault_response.yaml l3.if_active", "L3 mode response of the active member"))
         add(Param(R, "L3_IF_PASSIVE", "ModeResponse", "ModeResponse", upper(fr.l3.if_passive),
                   "fault_response.yaml l3.if_passive", "L3 mode response of the passive member"))
-        add(Param(R, "L3_PRIORITY", "U32", "U32", fr.l3.priority, "fault_response.yaml l3.priority",
+        add(Param(R, "L3_PRIORITY", "I32", "I32", fr.l3.priority, "fault_response.yaml l3.priority",
                   "Priority of an L3 response"))
         add(Param(R, "L1_STATUS", "L1StatusColumn", "Status", [upper(r.status) for r in fr.l1.rules],
                   "fault_response.yaml l1.rules[].status", "Subsystem error status of each L1 rule"))
@@ -155,10 +204,10 @@ class _Params:
                   "fault_response.yaml l1.rules[].subsystem", "Subsystem the rule acts on"))
         add(Param(R, "L1_ACTION", "L1ActionColumn", "L1Action", [upper(r.action) for r in fr.l1.rules],
                   "fault_response.yaml l1.rules[].action", "TURN_OFF (HW error) or POWER_CYCLE (SW error)"))
-        add(Param(R, "L1_POWER_CYCLE_LIMIT", "U32", "U32", fr.l1.power_cycle_limit,
+        add(Param(R, "L1_POWER_CYCLE_LIMIT", "U8", "U8", fr.l1.power_cycle_limit,
                   "fault_response.yaml l1.power_cycle_limit",
                   "Power cycles per subsystem per off-nominal episode"))
-        add(Param(R, "L1_PRIORITY", "U32", "U32", fr.l1.priority, "fault_response.yaml l1.priority",
+        add(Param(R, "L1_PRIORITY", "I32", "I32", fr.l1.priority, "fault_response.yaml l1.priority",
                   "Priority of an L1 response"))
         for i, name in enumerate(fr.l2.inputs):
             add(Param(R, f"L2_{upper(name)}", "L2CellColumn", "L2Cell",
@@ -173,21 +222,52 @@ class _Params:
                   "Role response (if passive)"))
         add(Param(R, "L2_MODE_RESPONSE", "L2ModeColumn", "ModeResponse", [upper(r.mode) for r in fr.l2.rows],
                   "fault_response.yaml l2_table.rows[].mode", "Mode response"))
-        add(Param(R, "L2_PRIORITY", "L2NumberColumn", "U32", [r.priority for r in fr.l2.rows],
+        add(Param(R, "L2_PRIORITY", "L2PriorityColumn", "I32", [r.priority for r in fr.l2.rows],
                   "fault_response.yaml l2_table.rows[].priority", "Priority of each row's response"))
-        add(Param(R, "L2_ROW_NUMBER", "L2NumberColumn", "U32", [r.index for r in fr.l2.rows],
+        add(Param(R, "L2_ROW_NUMBER", "L2RowNumberColumn", "U8", [r.index for r in fr.l2.rows],
                   "position of the row in fault_response.yaml (as printed in [FM] Figure 13)",
                   "Row number reported in decisions"))
+        self.params = [dataclasses.replace(q, c_field=C_FIELDS.get(q.name, "fr_tables_t.l2_in"))
+                       for q in self.params]
 
 
-def generate(model: Model) -> dict[str, str]:
-    problems = model.vocabulary_problems() + model.table_feature_problems() + model.fd_table_problems()
+# Where the C backend keeps each parameter (the component copies the value there unchanged).
+C_FIELDS = {
+    "FD_CHANNEL": "fd_table_t.signal", "FD_COMBINATION": "fd_table_t.combine",
+    "FD_COMPARISON": "fd_table_t.compare", "FD_THRESHOLD": "fd_table_t.threshold",
+    "FD_PERSISTENCE_S": "fd_table_t.persistence_s", "FD_STATUS": "fd_table_t.status",
+    "FD_PERIOD_S": "arg:period_s", "FR_ORDER": "fr_tables_t.order", "FR_OFFNOMINAL_GATE": "fr_tables_t.gate",
+    "L3_STATUS": "fr_tables_t.l3_status", "L3_IF_ACTIVE": "fr_tables_t.l3_if_active",
+    "L3_IF_PASSIVE": "fr_tables_t.l3_if_passive", "L3_PRIORITY": "fr_tables_t.l3_priority",
+    "L1_STATUS": "fr_tables_t.l1_status", "L1_SUBSYSTEM": "fr_tables_t.l1_subsystem",
+    "L1_ACTION": "fr_tables_t.l1_action", "L1_POWER_CYCLE_LIMIT": "fr_tables_t.l1_power_cycle_limit",
+    "L1_PRIORITY": "fr_tables_t.l1_priority", "L2_ROLE_IF_ACTIVE": "fr_tables_t.l2_if_active",
+    "L2_ROLE_IF_PASSIVE": "fr_tables_t.l2_if_passive", "L2_MODE_RESPONSE": "fr_tables_t.l2_mode",
+    "L2_PRIORITY": "fr_tables_t.l2_priority", "L2_ROW_NUMBER": "fr_tables_t.l2_row_number",
+}
+
+
+def generate(model: Model, deployment: str | None = None) -> dict[str, str]:
+    """The F´ artifacts; ``deployment`` names the example topology (its module and deployment
+    topology), which prefixes every instance in the JSON (default :func:`default_deployment`)."""
+    from .c99 import feature_problems
+
+    deployment = deployment or default_deployment(model)
+    problems = model.vocabulary_problems() + feature_problems(model) + model.fd_table_problems()
+    bad_name = deployment_problem(deployment)
+    if bad_name:
+        problems.append(bad_name)
+    elif deployment == camel(model.name):
+        problems.append(f"F´ deployment name {deployment!r} is the module of the components; pick another name")
     fr = model.fr
-    for what, value in (("l3.priority", fr.l3.priority), ("l1.priority", fr.l1.priority),
-                        ("l1.power_cycle_limit", fr.l1.power_cycle_limit),
-                        *((f"L2 row {r.index} priority", r.priority) for r in fr.l2.rows)):
-        if not 0 <= value < 2 ** 32:
-            problems.append(f"{what} = {value} does not fit the U32 parameter")
+    for what, value, lo, hi, fpp_type in (
+            ("l3.priority", fr.l3.priority, -2 ** 31, 2 ** 31 - 1, "I32"),
+            ("l1.priority", fr.l1.priority, -2 ** 31, 2 ** 31 - 1, "I32"),
+            ("l1.power_cycle_limit", fr.l1.power_cycle_limit, 0, 255, "U8"),
+            *((f"L2 row {r.index} priority", r.priority, -2 ** 31, 2 ** 31 - 1, "I32") for r in fr.l2.rows),
+            *((f"L2 row number {r.index}", r.index, 0, 255, "U8") for r in fr.l2.rows)):
+        if not lo <= value <= hi:
+            problems.append(f"{what} = {value} does not fit the {fpp_type} parameter (the C field's type)")
     for what, n in (("FD rows", len(model.fd_rows)), ("L1 rules", len(fr.l1.rules)), ("L2 rows", len(fr.l2.rows))):
         if n == 0:
             problems.append(f"no {what}: FPP arrays need at least one element")
@@ -197,13 +277,15 @@ def generate(model: Model) -> dict[str, str]:
         raise CodegenError("fprime", problems)
     p = _Params(model)
     fpp, js, md = relpaths(model)
-    return {fpp: _fpp(model, p), js: _json(p), md: _markdown(model, p, fpp, js)}
+    top = topology_relpath(deployment)
+    return {fpp: _fpp(model, p), js: _json(p, deployment), md: _markdown(model, p, fpp, js, top, deployment),
+            top: _topology(model, deployment), FRAMEWORK_RELPATH: FRAMEWORK_FPP}
 
 
 def _fpp_value(param: Param, value: Any) -> str:
     if param.element == "F64":
         return float_text(value)
-    if param.element in ("U8", "U32", "I32"):
+    if param.element in ("U8", "I32"):
         return str(int(value))
     return f"{param.element}.{value}"
 
@@ -268,10 +350,16 @@ def _fpp(model: Model, p: _Params) -> str:
     return "\n".join(L) + "\n"
 
 
-def _json(p: _Params) -> str:
-    data: dict[str, dict[str, Any]] = {FD_INSTANCE: {}, FR_INSTANCE: {}}
+def instance_names(deployment: str) -> tuple[str, str]:
+    """The fully qualified FD and FR instance names, as fpp-to-dict writes them in the dictionary."""
+    return f"{deployment}.{FD_INSTANCE}", f"{deployment}.{FR_INSTANCE}"
+
+
+def _json(p: _Params, deployment: str) -> str:
+    fd_name, fr_name = instance_names(deployment)
+    data: dict[str, dict[str, Any]] = {fd_name: {}, fr_name: {}}
     for param in p.params:
-        instance = FD_INSTANCE if param.component == FD_COMPONENT else FR_INSTANCE
+        instance = fd_name if param.component == FD_COMPONENT else fr_name
         data[instance][param.name] = param.value
     # Standard JSON; one parameter per line, each array on its line (diffable, deterministic).
     lines = ["{"]
@@ -285,19 +373,39 @@ def _json(p: _Params) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _markdown(model: Model, p: _Params, fpp: str, js: str) -> str:
+def _markdown(model: Model, p: _Params, fpp: str, js: str, top: str, deployment: str) -> str:
     module = camel(model.name)
+    fd_name, fr_name = instance_names(deployment)
+    files = " ".join(f"`{name.split('/')[-1]}`" for name in (FRAMEWORK_RELPATH, fpp, top))
     L = [f"# F´ parameters of spec `{model.name}`", ""]
     L += [f"> {line}" for line in model.header_lines()]
     L += ["",
           f"- `{fpp.split('/')[-1]}`: FPP enums, one `array` type per column shape, and the passive "
           f"components `{module}.{FD_COMPONENT}` and `{module}.{FR_COMPONENT}` whose `param` "
           "defaults are the spec's values.",
+          f"- `{top.split('/')[-1]}`: an example deployment topology `{deployment}` with the instances "
+          f"`{fd_name}` and `{fr_name}` (name it with `visors-logic generate --fprime-deployment NAME`).",
+          f"- `{FRAMEWORK_RELPATH.split('/')[-1]}`: NOT part of the model - minimal stand-ins of the F´ "
+          "framework definitions the model uses (the `Fw` ports of commands and parameters, the "
+          "framework type aliases), for checking these files outside an F´ project. Inside an F´ "
+          "project leave it out: the framework's own definitions replace it.",
           f"- `{js.split('/')[-1]}`: the same values for `fprime-prm-write` "
-          "(`{component instance: {parameter: value}}`; arrays as lists, enum constants as names). "
-          f"The instance names `{FD_INSTANCE}` and `{FR_INSTANCE}` are placeholders: rename them to "
-          "the instances of your topology (as they appear in the dictionary), then e.g. "
-          f"`fprime-prm-write dat {js.split('/')[-1]} --dictionary <dictionary.json>`.",
+          "(`{deployment.instance: {parameter: value}}`; arrays as lists, enum constants as names), "
+          "the instances named as in the dictionary of the example topology.",
+          "",
+          "Check and use them with the F´ tools (`pip install -e '.[fprime]'`):",
+          "",
+          "```sh",
+          f"fpp-check {files}",
+          f"fpp-to-dict {files}   # writes {deployment}TopologyDictionary.json",
+          f"fprime-prm-write dat {js.split('/')[-1]} --dictionary {deployment}TopologyDictionary.json "
+          f"-o {model.name}_params.dat",
+          f"fprime-prm-decode {model.name}_params.dat --dictionary {deployment}TopologyDictionary.json",
+          "```",
+          "",
+          "In your own deployment, instantiate the two components there and regenerate with "
+          "`--fprime-deployment <your deployment module>` (or rename the JSON's instance keys to the "
+          "instances of your dictionary).",
           "",
           "The paper stores \"the FD channel monitors ... in a group of parallel arrays - each one "
           "containing a vertical column from Table 3\" and the L2 table \"as parallel array FPrime "
@@ -346,6 +454,155 @@ def _markdown(model: Model, p: _Params, fpp: str, js: str) -> str:
         L.append(f"| `{name}: {rep}` | {listing} |")
     L.append("")
     return "\n".join(L)
+
+
+def _topology(model: Model, deployment: str) -> str:
+    module = camel(model.name)
+    L = [f"# {deployment}Topology.fpp - an example F Prime deployment of the fault management of spec "
+         f"'{model.name}'."]
+    L += [f"# {line}" for line in model.header_lines()]
+    L += ["#",
+          "# One instance of each component, so `fpp-to-dict` makes the JSON dictionary that",
+          "# `fprime-prm-write` reads the parameter ids and types from. In a flight deployment the",
+          "# instances join the deployment's topology (with a PrmDb and a command dispatcher wired to",
+          "# their special ports); see PARAMETERS.md.",
+          "",
+          f"module {deployment} {{",
+          "",
+          "  @ Fault detection: the FD monitor table ([FM] Table 3) as parameters",
+          f"  instance {FD_INSTANCE}: {module}.{FD_COMPONENT} base id {FD_BASE_ID:#06x}",
+          "",
+          "  @ Fault response: the L1 rules, the L2 table ([FM] Figure 13) and L3 as parameters",
+          f"  instance {FR_INSTANCE}: {module}.{FR_COMPONENT} base id {FR_BASE_ID:#06x}",
+          "",
+          "  @ The example deployment",
+          f"  deployment topology {deployment} {{",
+          "",
+          f"    instance {FD_INSTANCE}",
+          f"    instance {FR_INSTANCE}",
+          "",
+          "  }",
+          "",
+          "}"]
+    return "\n".join(L) + "\n"
+
+
+# Minimal stand-ins of the F´ framework definitions the generated model uses (not generated from
+# the spec). The signatures are those of F´ (Fw/Cmd/Cmd.fpp, Fw/Prm/Prm.fpp, config/FpConfig.fpp,
+# config/DpCfg.fpp): fpp-check needs the ports of the special command and parameter ports, and
+# fpp-to-dict the framework types and constants a dictionary names. The widths of the aliases are
+# checked against what fprime-gds reads from a dictionary (tests/codegen/test_fprime_tools.py).
+FRAMEWORK_FPP = """\
+# FrameworkStubs.fpp - NOT PART OF THE GENERATED MODEL: minimal stand-ins of F Prime framework
+# definitions, so the generated FPP can be checked (fpp-check) and turned into a dictionary
+# (fpp-to-dict) outside an F Prime project. Inside an F Prime project leave this file out: the
+# framework's own Fw and config definitions (same names, same signatures) replace it.
+# Written by visors-logic; the same for every spec.
+
+# ---------------------------------------------------------------- framework type aliases (config/FpConfig.fpp)
+
+@ The type of ids of commands, channels, events, parameters and data products
+type FwIdType = U32
+type FwOpcodeType = FwIdType
+type FwChanIdType = FwIdType
+type FwEventIdType = FwIdType
+type FwPrmIdType = FwIdType
+type FwDpIdType = FwIdType
+type FwDpPriorityType = U32
+type FwPacketDescriptorType = U16
+type FwSizeType = U64
+type FwSizeStoreType = U16
+type FwTimeBaseStoreType = U16
+type FwTimeContextStoreType = U8
+type FwTlmPacketizeIdType = U16
+
+@ The size of a fixed-length string
+constant FW_FIXED_LENGTH_STRING_SIZE = 256
+
+module Fw {
+
+  # -------------------------------------------------------------- types
+
+  @ Serialized command arguments (a C++ class in F Prime)
+  type CmdArgBuffer
+
+  @ A serialized parameter value (a C++ class in F Prime)
+  type ParamBuffer
+
+  @ The response to a command
+  enum CmdResponse {
+    OK = 0
+    INVALID_OPCODE = 1
+    VALIDATION_ERROR = 2
+    FORMAT_ERROR = 3
+    EXECUTION_ERROR = 4
+    BUSY = 5
+  }
+
+  @ The validity of a parameter value
+  enum ParamValid {
+    UNINIT = 0
+    VALID = 1
+    INVALID = 2
+    DEFAULT = 3
+  }
+
+  @ The state of a data product (config/DpCfg.fpp; named by every dictionary)
+  enum DpState: U8 {
+    UNTRANSMITTED = 0
+    PARTIAL = 1
+    TRANSMITTED = 2
+  } default UNTRANSMITTED
+
+  module DpCfg {
+
+    @ The size of the user data of a data product container
+    constant CONTAINER_USER_DATA_SIZE = 32
+
+    @ Processing types of a data product
+    enum ProcType: U8 {
+      PROC_TYPE_ZERO = 0x01
+      PROC_TYPE_ONE = 0x02
+      PROC_TYPE_TWO = 0x04
+    }
+
+  }
+
+  # -------------------------------------------------------------- ports
+
+  @ Port for sending a command to a component
+  port Cmd(
+            opCode: FwOpcodeType @< Command opcode
+            cmdSeq: U32 @< Command sequence number
+            ref args: CmdArgBuffer @< Buffer containing the arguments
+          )
+
+  @ Port for registering a command
+  port CmdReg(
+               opCode: FwOpcodeType @< Command opcode
+             )
+
+  @ Port for sending a command response
+  port CmdResponse(
+                    opCode: FwOpcodeType @< Command opcode
+                    cmdSeq: U32 @< Command sequence number
+                    $response: CmdResponse @< The command response
+                  )
+
+  @ Port for getting a parameter value
+  port PrmGet(
+               $id: FwPrmIdType @< Parameter id
+               ref val: ParamBuffer @< Buffer holding the serialized value
+             ) -> ParamValid
+
+  @ Port for setting a parameter value
+  port PrmSet(
+               $id: FwPrmIdType @< Parameter id
+               ref val: ParamBuffer @< Buffer holding the serialized value
+             )
+
+}
+"""
 
 
 def _where(loc) -> str:

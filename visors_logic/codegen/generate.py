@@ -46,15 +46,20 @@ class Result:
         return not self.stale and not self.extra
 
 
-def build(spec: ir.Spec, backends: Sequence[str] = BACKENDS, svg: bool = True) -> Build:
-    """All artifacts of the chosen backends; raises :class:`CodegenError` listing every problem."""
+def build(spec: ir.Spec, backends: Sequence[str] = BACKENDS, svg: bool = True,
+          fprime_deployment: str | None = None) -> Build:
+    """All artifacts of the chosen backends; raises :class:`CodegenError` listing every problem.
+
+    ``fprime_deployment`` names the F´ example deployment whose instances the params JSON
+    names (default ``<Spec>Deployment``)."""
     unknown = [b for b in backends if b not in BACKENDS + OPTIONAL_BACKENDS]
     if unknown:
         raise ValueError(f"unknown backend(s) {', '.join(unknown)}; use {', '.join(BACKENDS + OPTIONAL_BACKENDS)}")
     model = Model(spec)
     texts: dict[str, str] = {}
     errors: list[CodegenError] = []
-    generators = {"python": python_module.generate, "c": c99.generate, "fprime": fprime.generate,
+    generators = {"python": python_module.generate, "c": c99.generate,
+                  "fprime": lambda m: fprime.generate(m, fprime_deployment),
                   "graphviz": graphviz.generate, "markdown": markdown.generate,
                   "promela": _promela}
     for name in BACKENDS + OPTIONAL_BACKENDS:
@@ -94,10 +99,10 @@ def _promela(model: Model) -> dict[str, str]:
 
 
 def generate(spec: ir.Spec, out_dir: Path, backends: Sequence[str] = BACKENDS, svg: bool = True,
-             check: bool = False) -> Result:
+             check: bool = False, fprime_deployment: str | None = None) -> Result:
     """Write (or, with ``check``, compare) the artifacts in ``out_dir``."""
     out_dir = Path(out_dir)
-    made = build(spec, backends, svg)
+    made = build(spec, backends, svg, fprime_deployment)
     result = Result(out_dir, made)
     for rel, data in made.files.items():
         path = out_dir / rel
@@ -132,8 +137,11 @@ _DESCRIPTIONS = {
               "role_switch_accepted(), FaultDetector; tables as data (no YAML, Z3 or transitions import)",
     ".h": "C99 header: enums, table structs, function prototypes",
     ".c": "C99 source: the const parallel-array tables and the functions (no dynamic memory, no recursion)",
+    "Topology.fpp": "F Prime FPP: an example deployment topology with one instance of each component",
+    "FrameworkStubs.fpp": "NOT part of the model: minimal F Prime framework definitions, to check the FPP "
+                          "outside an F Prime project",
     ".fpp": "F Prime FPP: enums, array types and the FD / FR components with the tables as `param` defaults",
-    ".json": "parameter values for `fprime-prm-write` ({component instance: {parameter: value}})",
+    ".json": "parameter values for `fprime-prm-write` ({deployment.instance: {parameter: value}})",
     "PARAMETERS.md": "how each F Prime parameter maps to the spec",
     ".dot": "Graphviz source",
     ".svg": "rendered by Graphviz `dot`",
@@ -153,6 +161,10 @@ def _index(model: Model, backends: Iterable[str], paths: list[str]) -> str:
             what = _DESCRIPTIONS["python"]
         elif path.endswith("PARAMETERS.md"):
             what = _DESCRIPTIONS["PARAMETERS.md"]
+        elif path.endswith("FrameworkStubs.fpp"):
+            what = _DESCRIPTIONS["FrameworkStubs.fpp"]
+        elif path.endswith("Topology.fpp"):
+            what = _DESCRIPTIONS["Topology.fpp"]
         elif path.startswith("docs/"):
             what = _DESCRIPTIONS["docs/"] + ": " + path[5:-3].replace("_", " ")
         else:

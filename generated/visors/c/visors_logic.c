@@ -40,7 +40,7 @@ const bool visors_regime_reset_episode_priority[3] = {
 
 /* entering the regime resets these variables to their initial value */
 const uint32_t visors_regime_reset_vars[3] = {
-    (1u << VISORS_VAR_CAM_DONE), 0u, 0u
+    0x00000002u /* VISORS_VAR_CAM_DONE */, 0x00000000u, 0x00000000u
 };
 
 /* initial value of each mode variable */
@@ -261,17 +261,17 @@ const uint8_t visors_mt_kind[44] = {
 
 /* mode transitions: regimes where an autonomous edge may fire */
 const uint32_t visors_mt_regimes[44] = {
-    0u, 0u, 0u, 0u,
-    (1u << VISORS_REGIME_AUTONOMOUS_NOMINAL), (1u << VISORS_REGIME_AUTONOMOUS_NOMINAL) | (1u << VISORS_REGIME_AUTONOMOUS_OFFNOMINAL), (1u << VISORS_REGIME_AUTONOMOUS_NOMINAL), (1u << VISORS_REGIME_AUTONOMOUS_NOMINAL) | (1u << VISORS_REGIME_AUTONOMOUS_OFFNOMINAL),
-    (1u << VISORS_REGIME_AUTONOMOUS_NOMINAL) | (1u << VISORS_REGIME_AUTONOMOUS_OFFNOMINAL), (1u << VISORS_REGIME_AUTONOMOUS_NOMINAL) | (1u << VISORS_REGIME_AUTONOMOUS_OFFNOMINAL), (1u << VISORS_REGIME_AUTONOMOUS_NOMINAL) | (1u << VISORS_REGIME_AUTONOMOUS_OFFNOMINAL), (1u << VISORS_REGIME_AUTONOMOUS_NOMINAL) | (1u << VISORS_REGIME_AUTONOMOUS_OFFNOMINAL),
-    (1u << VISORS_REGIME_AUTONOMOUS_NOMINAL) | (1u << VISORS_REGIME_AUTONOMOUS_OFFNOMINAL), (1u << VISORS_REGIME_AUTONOMOUS_NOMINAL) | (1u << VISORS_REGIME_AUTONOMOUS_OFFNOMINAL), 0u, 0u,
-    0u, 0u, 0u, 0u,
-    0u, 0u, 0u, 0u,
-    0u, 0u, 0u, 0u,
-    0u, 0u, 0u, 0u,
-    0u, 0u, 0u, 0u,
-    0u, 0u, 0u, 0u,
-    0u, 0u, 0u, 0u
+    0x00000000u, 0x00000000u, 0x00000000u, 0x00000000u,
+    0x00000002u /* VISORS_REGIME_AUTONOMOUS_NOMINAL */, 0x00000006u /* VISORS_REGIME_AUTONOMOUS_NOMINAL | VISORS_REGIME_AUTONOMOUS_OFFNOMINAL */, 0x00000002u /* VISORS_REGIME_AUTONOMOUS_NOMINAL */, 0x00000006u /* VISORS_REGIME_AUTONOMOUS_NOMINAL | VISORS_REGIME_AUTONOMOUS_OFFNOMINAL */,
+    0x00000006u /* VISORS_REGIME_AUTONOMOUS_NOMINAL | VISORS_REGIME_AUTONOMOUS_OFFNOMINAL */, 0x00000006u /* VISORS_REGIME_AUTONOMOUS_NOMINAL | VISORS_REGIME_AUTONOMOUS_OFFNOMINAL */, 0x00000006u /* VISORS_REGIME_AUTONOMOUS_NOMINAL | VISORS_REGIME_AUTONOMOUS_OFFNOMINAL */, 0x00000006u /* VISORS_REGIME_AUTONOMOUS_NOMINAL | VISORS_REGIME_AUTONOMOUS_OFFNOMINAL */,
+    0x00000006u /* VISORS_REGIME_AUTONOMOUS_NOMINAL | VISORS_REGIME_AUTONOMOUS_OFFNOMINAL */, 0x00000006u /* VISORS_REGIME_AUTONOMOUS_NOMINAL | VISORS_REGIME_AUTONOMOUS_OFFNOMINAL */, 0x00000000u, 0x00000000u,
+    0x00000000u, 0x00000000u, 0x00000000u, 0x00000000u,
+    0x00000000u, 0x00000000u, 0x00000000u, 0x00000000u,
+    0x00000000u, 0x00000000u, 0x00000000u, 0x00000000u,
+    0x00000000u, 0x00000000u, 0x00000000u, 0x00000000u,
+    0x00000000u, 0x00000000u, 0x00000000u, 0x00000000u,
+    0x00000000u, 0x00000000u, 0x00000000u, 0x00000000u,
+    0x00000000u, 0x00000000u, 0x00000000u, 0x00000000u
 };
 
 /* mode transitions: guard number (0: none) */
@@ -390,38 +390,56 @@ static void visors_decision_clear(visors_decision_t *d)
     d->gated = false;
 }
 
+/* An FR scalar parameter, or the spec's value when it is out of range. */
+static uint8_t visors_in_range(uint8_t value, uint32_t count, uint8_t fallback)
+{
+    return ((uint32_t)value < count) ? value : fallback;
+}
+
 static bool visors_try_l3(const visors_fr_tables_t *t, const bool *statuses, uint8_t role, visors_decision_t *out)
 {
-    if (!statuses[t->l3_status]) {
-        return false;
+    const visors_fr_tables_t *d = &visors_fr_default_tables;
+    const uint8_t status = visors_in_range(t->l3_status, VISORS_N_STATUSES, d->l3_status);
+    bool fired = false;
+    if (statuses[status]) {
+        out->level = VISORS_LEVEL_L3;
+        out->rule_level = VISORS_LEVEL_L3;
+        out->rule = 0;
+        if (role == VISORS_ACTIVE_ROLE) {
+            out->mode_response = visors_in_range(t->l3_if_active, VISORS_N_MODE_RESPONSES, d->l3_if_active);
+        } else {
+            out->mode_response = visors_in_range(t->l3_if_passive, VISORS_N_MODE_RESPONSES, d->l3_if_passive);
+        }
+        out->priority = t->l3_priority;
+        fired = true;
     }
-    out->level = VISORS_LEVEL_L3;
-    out->rule_level = VISORS_LEVEL_L3;
-    out->rule = 0;
-    out->mode_response = (role == VISORS_ACTIVE_ROLE) ? t->l3_if_active : t->l3_if_passive;
-    out->priority = t->l3_priority;
-    return true;
+    return fired;
 }
 
 static bool visors_try_l1(const visors_fr_tables_t *t, const bool *statuses, const bool *subsystem_on,
     const uint8_t *power_cycles, visors_decision_t *out)
 {
+    const uint32_t n = (t->l1_n_rules < VISORS_L1_N_RULES) ? t->l1_n_rules : VISORS_L1_N_RULES;
     uint32_t k;
-    for (k = 0u; k < t->l1_n_rules; ++k) {
+    bool found = false;
+    for (k = 0u; (k < n) && !found; ++k) {
+        const uint8_t status = t->l1_status[k];
         const uint8_t sub = t->l1_subsystem[k];
         const uint8_t action = t->l1_action[k];
-        if (statuses[t->l1_status[k]] && subsystem_on[sub] &&
-            (action == VISORS_ACTION_TURN_OFF || power_cycles[sub] < t->l1_power_cycle_limit)) {
+        const bool valid = ((uint32_t)status < VISORS_N_STATUSES) && ((uint32_t)sub < VISORS_N_SUBSYSTEMS)
+            && ((action == VISORS_ACTION_TURN_OFF) || (action == VISORS_ACTION_POWER_CYCLE));
+        if (valid && statuses[status] && subsystem_on[sub] &&
+            ((action == VISORS_ACTION_TURN_OFF) || (power_cycles[sub] < t->l1_power_cycle_limit))) {
             out->level = VISORS_LEVEL_L1;
             out->rule_level = VISORS_LEVEL_L1;
             out->rule = (int32_t)k;
-            out->subsystem = sub;
-            out->action = action;
+            out->subsystem = (int32_t)sub;
+            out->action = (int32_t)action;
             out->priority = t->l1_priority;
-            return true;
+            found = true;
         }
     }
-    return false;
+    return found;
 }
 
 /* First matching row. With every input working there is no formation fault and
@@ -429,38 +447,43 @@ static bool visors_try_l1(const visors_fr_tables_t *t, const bool *statuses, con
  * irrelevant ('-'). */
 static bool visors_try_l2(const visors_fr_tables_t *t, const bool *statuses, uint8_t role, visors_decision_t *out)
 {
+    const uint32_t n = (t->l2_n_rows < VISORS_L2_N_ROWS) ? t->l2_n_rows : VISORS_L2_N_ROWS;
     bool bit[VISORS_L2_N_INPUTS];
     bool all_working = true;
+    bool found = false;
     uint32_t i;
     uint32_t r;
     for (i = 0u; i < VISORS_L2_N_INPUTS; ++i) {
         bit[i] = statuses[visors_l2_input_status[i]];
         all_working = all_working && bit[i];
     }
-    if (all_working) {
-        return false;
-    }
-    for (r = 0u; r < t->l2_n_rows; ++r) {
+    for (r = 0u; (r < n) && !all_working && !found; ++r) {
         bool match = true;
-        for (i = 0u; i < VISORS_L2_N_INPUTS && match; ++i) {
+        for (i = 0u; (i < VISORS_L2_N_INPUTS) && match; ++i) {
             const uint8_t cell = t->l2_in[i][r];
             if (cell == VISORS_L2_CELL_NOT_WORKING) {
                 match = !bit[i];
             } else if (cell == VISORS_L2_CELL_WORKING) {
                 match = bit[i];
+            } else {
+                /* irrelevant ('-'), and any other value: the input does not decide */
             }
         }
         if (match) {
+            const uint8_t role_response = (role == VISORS_ACTIVE_ROLE) ? t->l2_if_active[r]
+                                                                  : t->l2_if_passive[r];
             out->level = VISORS_LEVEL_L2;
             out->rule_level = VISORS_LEVEL_L2;
-            out->rule = t->l2_row_number[r];
-            out->role_response = (role == VISORS_ACTIVE_ROLE) ? t->l2_if_active[r] : t->l2_if_passive[r];
-            out->mode_response = t->l2_mode[r];
+            out->rule = (int32_t)t->l2_row_number[r];
+            out->role_response = (int32_t)visors_in_range(role_response, VISORS_N_ROLE_RESPONSES,
+                (uint8_t)VISORS_ROLE_RESPONSE_NO_SWITCH);
+            out->mode_response = (int32_t)visors_in_range(t->l2_mode[r], VISORS_N_MODE_RESPONSES,
+                (uint8_t)VISORS_MODE_RESPONSE_NO_MODE_SWITCH);
             out->priority = t->l2_priority[r];
-            return true;
+            found = true;
         }
     }
-    return false;
+    return found;
 }
 
 void visors_fr_decide(const visors_fr_tables_t *t, const bool statuses[VISORS_N_STATUSES],
@@ -471,11 +494,13 @@ void visors_fr_decide(const visors_fr_tables_t *t, const bool statuses[VISORS_N_
     uint32_t k;
     bool found = false;
     visors_decision_clear(out);
-    if (regime >= VISORS_N_REGIMES || !visors_regime_fault_response[regime]) {
+    if ((regime >= VISORS_N_REGIMES) || !visors_regime_fault_response[regime]) {
         return;
     }
-    for (k = 0u; k < 3u && !found; ++k) {
-        switch (t->order[k]) {
+    for (k = 0u; (k < 3u) && !found; ++k) {
+        const uint8_t level = t->order[k];
+        switch (((level >= (uint8_t)VISORS_LEVEL_L1) && (level <= (uint8_t)VISORS_LEVEL_L3)) ? level
+                : visors_fr_default_tables.order[k]) {
         case VISORS_LEVEL_L3:
             found = visors_try_l3(t, statuses, role, out);
             break;
@@ -489,8 +514,9 @@ void visors_fr_decide(const visors_fr_tables_t *t, const bool statuses[VISORS_N_
             break;
         }
     }
-    if (found && visors_regime_gated[regime] && out->level != VISORS_LEVEL_L3) { /* L3 is never gated */
-        const bool passes = (t->gate == VISORS_GATE_HIGHER) ? (out->priority > episode_priority)
+    if (found && visors_regime_gated[regime] && (out->level != VISORS_LEVEL_L3)) { /* L3 is never gated */
+        const uint8_t gate = visors_in_range(t->gate, VISORS_N_GATES, visors_fr_default_tables.gate);
+        const bool passes = (gate == VISORS_GATE_HIGHER) ? (out->priority > episode_priority)
                                                     : (out->priority >= episode_priority);
         if (!passes) {
             out->level = VISORS_LEVEL_NONE;
@@ -550,11 +576,12 @@ int32_t visors_mode_fire(uint8_t *mode, int32_t vars[VISORS_N_VARS], uint8_t tri
 
 int32_t visors_regime_fire(uint8_t *regime, uint8_t trigger)
 {
-    int32_t i;
-    for (i = VISORS_N_REGIME_TRANSITIONS - 1; i >= 0; --i) { /* the last declared edge wins */
-        if (visors_rt_source[i] == *regime && visors_rt_trigger[i] == trigger) {
+    uint32_t n;
+    for (n = VISORS_N_REGIME_TRANSITIONS; n > 0u; --n) { /* the last declared edge wins */
+        const uint32_t i = n - 1u;
+        if ((visors_rt_source[i] == *regime) && (visors_rt_trigger[i] == trigger)) {
             *regime = visors_rt_target[i];
-            return i;
+            return (int32_t)i;
         }
     }
     return VISORS_NO_TRANSITION;
@@ -562,11 +589,12 @@ int32_t visors_regime_fire(uint8_t *regime, uint8_t trigger)
 
 int32_t visors_bus_fire(uint8_t *bus, uint8_t trigger)
 {
-    int32_t i;
-    for (i = VISORS_N_BUS_TRANSITIONS - 1; i >= 0; --i) { /* the last declared edge wins */
-        if (visors_bt_source[i] == *bus && visors_bt_trigger[i] == trigger) {
+    uint32_t n;
+    for (n = VISORS_N_BUS_TRANSITIONS; n > 0u; --n) { /* the last declared edge wins */
+        const uint32_t i = n - 1u;
+        if ((visors_bt_source[i] == *bus) && (visors_bt_trigger[i] == trigger)) {
             *bus = visors_bt_target[i];
-            return i;
+            return (int32_t)i;
         }
     }
     return VISORS_NO_TRANSITION;
@@ -646,15 +674,19 @@ bool visors_fd_step(const visors_fd_table_t *t, double period_s, visors_fd_state
     bool changed = false;
     for (r = 0u; r < n; ++r) {
         const uint8_t status = t->status[r];
+        const uint8_t signal = t->signal[r];
         const bool first = (r == 0u) || (t->status[r - 1u] != status);
-        const bool last = (r + 1u >= n) || (t->status[r + 1u] != status);
+        const bool last = ((r + 1u) >= n) || (t->status[r + 1u] != status);
+        const bool valid = ((uint32_t)signal < VISORS_N_SIGNALS) && ((uint32_t)status < VISORS_N_STATUSES);
         bool fired = false;
-        if (visors_fd_holds(t->compare[r], values[t->signal[r]], t->threshold[r])) {
+        if (valid && visors_fd_holds(t->compare[r], values[signal], t->threshold[r])) {
+            uint32_t held;
             if (state->run[r] < UINT32_MAX) {
                 state->run[r] += 1u;
             }
+            held = state->run[r] - 1u;
             /* held on every sample for at least the persistence (as the runtime) */
-            fired = ((double)(state->run[r] - 1u) * period_s + 1e-9 >= t->persistence_s[r]);
+            fired = ((((double)held * period_s) + 1e-9) >= t->persistence_s[r]);
         } else {
             state->run[r] = 0u;
         }
@@ -665,7 +697,7 @@ bool visors_fd_step(const visors_fd_table_t *t, double period_s, visors_fd_state
         } else {
             acc = acc || fired;
         }
-        if (last) {
+        if (last && ((uint32_t)status < VISORS_N_STATUSES)) {
             const bool value = visors_status_working[status] ? !acc : acc;
             statuses[status] = value;
             values[VISORS_N_CHANNELS + status] = value ? 1.0 : 0.0;

@@ -31,14 +31,14 @@ enum {
     VISORS_MODE_SAFE = 4,
     VISORS_MODE_ESCAPE = 5
 };
-#define VISORS_N_MODES 6
+#define VISORS_N_MODES 6u
 
 /* Roles */
 enum {
     VISORS_ROLE_ACTIVE = 0,
     VISORS_ROLE_PASSIVE = 1
 };
-#define VISORS_N_ROLES 2
+#define VISORS_N_ROLES 2u
 
 #define VISORS_ACTIVE_ROLE VISORS_ROLE_ACTIVE  /* the role that maneuvers */
 #define VISORS_PASSIVE_ROLE VISORS_ROLE_PASSIVE
@@ -53,7 +53,7 @@ enum {
     VISORS_REGIME_AUTONOMOUS_NOMINAL = 1,
     VISORS_REGIME_AUTONOMOUS_OFFNOMINAL = 2
 };
-#define VISORS_N_REGIMES 3
+#define VISORS_N_REGIMES 3u
 
 /* Bus states */
 enum {
@@ -62,7 +62,7 @@ enum {
     VISORS_BUS_FINE_REFERENCE_POINT = 2,
     VISORS_BUS_SURVIVAL = 3
 };
-#define VISORS_N_BUS_STATES 4
+#define VISORS_N_BUS_STATES 4u
 
 /* Mission-mode triggers (ground commands are cmd_*) */
 enum {
@@ -83,7 +83,7 @@ enum {
     VISORS_TRIGGER_CMD_MODE_SAFE = 14,
     VISORS_TRIGGER_CMD_MODE_ESCAPE = 15
 };
-#define VISORS_N_TRIGGERS 16
+#define VISORS_N_TRIGGERS 16u
 
 /* Regime triggers */
 enum {
@@ -91,7 +91,7 @@ enum {
     VISORS_REGIME_TRIGGER_FAULT_RESPONSE = 1,
     VISORS_REGIME_TRIGGER_CMD_REGIME_GROUND_CONTROLLED = 2
 };
-#define VISORS_N_REGIME_TRIGGERS 3
+#define VISORS_N_REGIME_TRIGGERS 3u
 
 /* Bus triggers */
 enum {
@@ -102,21 +102,21 @@ enum {
     VISORS_BUS_TRIGGER_RECHARGED = 4,
     VISORS_BUS_TRIGGER_CMD_EXIT_FRP = 5
 };
-#define VISORS_N_BUS_TRIGGERS 6
+#define VISORS_N_BUS_TRIGGERS 6u
 
 /* Mode variables (int32_t each: bool 0/1, int, or the index of an enum value) */
 enum {
     VISORS_VAR_TRANSFER_TARGET = 0,
     VISORS_VAR_CAM_DONE = 1
 };
-#define VISORS_N_VARS 2
+#define VISORS_N_VARS 2u
 
 /* Values of the enum variable transfer_target */
 enum {
     VISORS_TRANSFER_TARGET_SCIENCE = 0,
     VISORS_TRANSFER_TARGET_STANDBY = 1
 };
-#define VISORS_N_TRANSFER_TARGET 2
+#define VISORS_N_TRANSFER_TARGET 2u
 
 /* Statuses (true = working for 'working' statuses, true = error for faults) */
 enum {
@@ -135,7 +135,7 @@ enum {
     VISORS_STATUS_MANEUVER_EXECUTION_REMOTE = 12,
     VISORS_STATUS_COLLISION_RISK = 13
 };
-#define VISORS_N_STATUSES 14
+#define VISORS_N_STATUSES 14u
 
 /* L1 subsystems (index of subsystem_on / power_cycles) */
 enum {
@@ -143,7 +143,7 @@ enum {
     VISORS_SUBSYSTEM_ISL = 1,
     VISORS_SUBSYSTEM_SCIENCE = 2
 };
-#define VISORS_N_SUBSYSTEMS 3
+#define VISORS_N_SUBSYSTEMS 3u
 
 /* FD signals: telemetry channels, then statuses (a monitor may read a status) */
 enum {
@@ -178,9 +178,9 @@ enum {
     VISORS_SIGNAL_MANEUVER_EXECUTION_REMOTE = 28,
     VISORS_SIGNAL_COLLISION_RISK = 29
 };
-#define VISORS_N_SIGNALS 30
+#define VISORS_N_SIGNALS 30u
 
-#define VISORS_N_CHANNELS 16
+#define VISORS_N_CHANNELS 16u
 
 /* FR levels */
 enum {
@@ -189,7 +189,7 @@ enum {
     VISORS_LEVEL_L2 = 2,
     VISORS_LEVEL_L3 = 3
 };
-#define VISORS_N_LEVELS 4
+#define VISORS_N_LEVELS 4u
 
 /* Role responses */
 enum {
@@ -197,7 +197,7 @@ enum {
     VISORS_ROLE_RESPONSE_SEND_SWITCH = 1,
     VISORS_ROLE_RESPONSE_RECV_SWITCH = 2
 };
-#define VISORS_N_ROLE_RESPONSES 3
+#define VISORS_N_ROLE_RESPONSES 3u
 
 /* Mode responses */
 enum {
@@ -206,7 +206,7 @@ enum {
     VISORS_MODE_RESPONSE_SWITCH_TO_SAFE = 2,
     VISORS_MODE_RESPONSE_ESCAPE = 3
 };
-#define VISORS_N_MODE_RESPONSES 4
+#define VISORS_N_MODE_RESPONSES 4u
 
 /* L1 actions */
 enum {
@@ -214,14 +214,14 @@ enum {
     VISORS_ACTION_TURN_OFF = 1,
     VISORS_ACTION_POWER_CYCLE = 2
 };
-#define VISORS_N_ACTIONS 3
+#define VISORS_N_ACTIONS 3u
 
 /* Off-nominal gate: a response passes if priority >= (at_least) or > (higher) the episode's */
 enum {
     VISORS_GATE_AT_LEAST = 0,
     VISORS_GATE_HIGHER = 1
 };
-#define VISORS_N_GATES 2
+#define VISORS_N_GATES 2u
 
 /* L2 input cells: 0 not working, 1 working, - irrelevant ([FM] Figure 13) */
 enum {
@@ -229,14 +229,14 @@ enum {
     VISORS_L2_CELL_WORKING = 1,
     VISORS_L2_CELL_IRRELEVANT = 2
 };
-#define VISORS_N_L2_CELLS 3
+#define VISORS_N_L2_CELLS 3u
 
 /* FD combination of a monitor's rows */
 enum {
     VISORS_COMBINE_OR = 0,
     VISORS_COMBINE_AND = 1
 };
-#define VISORS_N_COMBINES 2
+#define VISORS_N_COMBINES 2u
 
 /* FD comparisons */
 enum {
@@ -247,32 +247,39 @@ enum {
     VISORS_CMP_GT = 4,
     VISORS_CMP_GE = 5
 };
-#define VISORS_N_CMPS 6
+#define VISORS_N_CMPS 6u
 
 /* Trigger origins */
 enum {
     VISORS_ORIGIN_GROUND = 0,
     VISORS_ORIGIN_AUTONOMOUS = 1
 };
-#define VISORS_N_ORIGINS 2
+#define VISORS_N_ORIGINS 2u
 
 /* Transition kinds */
 enum {
     VISORS_KIND_COMMAND = 0,
     VISORS_KIND_AUTONOMOUS = 1
 };
-#define VISORS_N_KINDS 2
+#define VISORS_N_KINDS 2u
 
-#define VISORS_L2_N_INPUTS 7
-#define VISORS_L2_N_ROWS 10
-#define VISORS_L1_N_RULES 6
-#define VISORS_FD_N_ROWS 19
-#define VISORS_FD_MAX_ROWS 19  /* capacity of visors_fd_state_t */
+#define VISORS_L2_N_INPUTS 7u
+#define VISORS_L2_N_ROWS 10u
+#define VISORS_L1_N_RULES 6u
+#define VISORS_FD_N_ROWS 19u
+#define VISORS_FD_MAX_ROWS 19u  /* capacity of visors_fd_state_t */
 #define VISORS_FD_PERIOD_S 1.0
-#define VISORS_N_MODE_TRANSITIONS 44
-#define VISORS_N_REGIME_TRANSITIONS 4
-#define VISORS_N_BUS_TRANSITIONS 7
+#define VISORS_N_MODE_TRANSITIONS 44u
+#define VISORS_N_REGIME_TRANSITIONS 4u
+#define VISORS_N_BUS_TRANSITIONS 7u
 #define VISORS_NO_TRANSITION (-1)
+
+/* Parameter entries out of range (an uplinked table is never trusted): */
+/*  - A table count above the compiled capacity (l1_n_rules, l2_n_rows, n_rows) is clamped to it. */
+/*  - FR scalars out of range (order entries, gate, l3_status, l3_if_active, l3_if_passive) fall back to the spec's value in visors__fr_default_tables. */
+/*  - An L1 rule whose status, subsystem or action is out of range never applies. */
+/*  - An L2 cell other than 0 (not working) and 1 (working) is irrelevant ('-'); an L2 role or mode response out of range reads as no_switch / no_mode_switch. */
+/*  - An FD row whose signal or comparison is out of range never holds; one whose status is out of range never holds and diagnoses nothing (the rows of its monitor on either side of it then diagnose as two monitors, the later one last); a combination other than AND is OR. */
 
 /* The result of one FR call (fields as visors_logic.Decision). */
 typedef struct {

@@ -177,8 +177,11 @@ module Visors {
   @ L2 output column: mode response
   array L2ModeColumn = [L2_ROWS] ModeResponse
 
-  @ L2 column of numbers (row numbers, priorities)
-  array L2NumberColumn = [L2_ROWS] U32
+  @ L2 column: priority of each row's response
+  array L2PriorityColumn = [L2_ROWS] I32
+
+  @ L2 column: row number as printed
+  array L2RowNumberColumn = [L2_ROWS] U8
 
   @ Deconfliction order of the response levels, highest first
   array LevelOrder = [FR_LEVELS] Level
@@ -274,7 +277,7 @@ module Visors {
 
     @ Priority of an L3 response
     @ from fault_response.yaml l3.priority
-    param L3_PRIORITY: U32 \
+    param L3_PRIORITY: I32 \
       default 100
 
     @ Subsystem error status of each L1 rule
@@ -294,12 +297,12 @@ module Visors {
 
     @ Power cycles per subsystem per off-nominal episode
     @ from fault_response.yaml l1.power_cycle_limit
-    param L1_POWER_CYCLE_LIMIT: U32 \
+    param L1_POWER_CYCLE_LIMIT: U8 \
       default 3
 
     @ Priority of an L1 response
     @ from fault_response.yaml l1.priority
-    param L1_PRIORITY: U32 \
+    param L1_PRIORITY: I32 \
       default 20
 
     @ L2 input column 1: fsw_app_local (1 working, 0 not, - irrelevant)
@@ -354,12 +357,12 @@ module Visors {
 
     @ Priority of each row's response
     @ from fault_response.yaml l2_table.rows[].priority
-    param L2_PRIORITY: L2NumberColumn \
+    param L2_PRIORITY: L2PriorityColumn \
       default [80, 80, 80, 70, 60, 60, 50, 40, 40, 0]
 
     @ Row number reported in decisions
     @ from position of the row in fault_response.yaml (as printed in [FM] Figure 13)
-    param L2_ROW_NUMBER: L2NumberColumn \
+    param L2_ROW_NUMBER: L2RowNumberColumn \
       default [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
 
     # ---------------------------------------------------------------- framework ports
