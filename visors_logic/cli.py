@@ -217,8 +217,12 @@ def _parser() -> argparse.ArgumentParser:
     register_sim(sub)
     from .fuzz.command import register as register_fuzz
     register_fuzz(sub)
+    from .campaign.command import register as register_campaign
+    register_campaign(sub)
     from .codegen.command import register as register_generate
     register_generate(sub)
+    from .report.command import register as register_report
+    register_report(sub)
 
     schema = sub.add_parser("schema", help="write the JSON Schemas of the spec files",
                             epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
