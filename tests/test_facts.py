@@ -80,8 +80,8 @@ def test_a_renamed_mode_keeps_its_meaning(tmp_path):
 
 def test_a_missing_app_meaning_is_a_located_error_with_the_fix(tmp_path):
     spec = copy(tmp_path)
-    edit(spec / "monitors.yaml", 'title: "FSW App Running (Local)", meaning: app}',
-         'title: "FSW App Running (Local)"}')
+    edit(spec / "monitors.yaml", 'title: "FSW App Running (Local)", meaning: app,',
+         'title: "FSW App Running (Local)",')
     text = errors_of(spec)
     assert "no status has meaning 'app'" in text and f"{spec / 'monitors.yaml'}:" in text
     assert "meaning: app" in text
@@ -113,8 +113,8 @@ def test_the_app_status_must_read_true_as_running(tmp_path):
     spec = copy(tmp_path)
     edit(spec / "monitors.yaml", 'title: "Collision risk (passive safety violation)"}',
          'title: "Collision risk (passive safety violation)", meaning: app}')
-    edit(spec / "monitors.yaml", 'title: "FSW App Running (Local)", meaning: app}',
-         'title: "FSW App Running (Local)"}')
+    edit(spec / "monitors.yaml", 'title: "FSW App Running (Local)", meaning: app,',
+         'title: "FSW App Running (Local)",')
     assert "polarity 'fault'" in errors_of(spec)
 
 
@@ -167,3 +167,30 @@ def test_a_declared_meaning_wins_over_an_id_that_is_the_word(tmp_path):
     f = load_spec(spec).facts
     assert f.mode["escape"] == "safe" and f.mode["safe"] == "standby"
     assert f.implicit == ()
+
+
+def test_the_mirror_pairs_local_and_remote_statuses():
+    # [FM] Table 4: FSW App / Maneuver Planning / Maneuver Execution, each (Local) and (Remote);
+    # ISL Connected is one status both members read alike.
+    f = load_spec(VISORS).facts
+    pairs = {("fsw_app_local", "fsw_app_remote"), ("maneuver_planning_local", "maneuver_planning_remote"),
+             ("maneuver_execution_local", "maneuver_execution_remote")}
+    assert dict(f.mirror) == {**{a: b for a, b in pairs}, **{b: a for a, b in pairs}}
+    assert "isl_connected" not in f.mirror
+
+
+def test_without_mirror_declarations_statuses_pair_by_name_and_check_warns(tmp_path):
+    spec = copy(tmp_path)
+    text = (spec / "monitors.yaml").read_text()
+    import re
+    (spec / "monitors.yaml").write_text(re.sub(r", mirror: [a-z_]+", "", text))
+    loaded = load_spec(spec)
+    assert loaded.facts.mirror["fsw_app_local"] == "fsw_app_remote"
+    warned = [w for w in lint.warnings(loaded) if "only because of their ids" in w.message]
+    assert len(warned) == 3 and all("mirror:" in w.hint for w in warned)
+
+
+def test_a_mirror_must_be_another_formation_status(tmp_path):
+    spec = copy(tmp_path)
+    edit(spec / "monitors.yaml", "mirror: fsw_app_remote}", "mirror: collision_risk}")
+    assert "must be another formation status" in errors_of(spec)

@@ -23,15 +23,16 @@ from .. import __version__
 from ..errors import BadInput
 from ..spec import expr as E
 from ..spec import ir
+from ..spec import vocabulary as V
 
 GENERATOR = f"visors-logic {__version__}"
 
-# Closed vocabularies of the fault response (spec/schema fault_response), in the numbering the
-# C and F Prime backends use (index = numeric value). The first entry is the "nothing" value.
-ROLE_RESPONSES = ("no_switch", "send_switch", "recv_switch")
-MODE_RESPONSES = ("no_mode_switch", "revert_to_standby", "switch_to_safe", "escape")
-ACTIONS = ("none", "turn_off", "power_cycle")
-LEVELS = ("none", "L1", "L2", "L3")
+# Closed vocabularies of the fault response (spec/vocabulary.py), in the numbering the C and
+# F Prime backends use (index = numeric value). The first entry is the "nothing" value.
+ROLE_RESPONSES = V.ROLE_RESPONSES
+MODE_RESPONSES = V.MODE_RESPONSES
+ACTIONS = V.L1_ACTIONS
+LEVELS = V.LEVELS
 GATES = ("at_least", "higher")
 COMBINES = ("or", "and")
 COMPARES = ("==", "!=", "<", "<=", ">", ">=")
@@ -178,11 +179,10 @@ class Model:
         self.active_role = spec.maneuvering_role
         self.passive_role = spec.non_maneuvering_role
         self.subsystems = fr.l1.subsystems
-        # The same derivations as runtime.response.FaultResponder, from the IR.
-        self.fr_regimes = tuple(r.id for r in spec.regimes if r.fault_response)
-        nominal = next((t.source for t in spec.regime_transitions if t.trigger == "fault_response"), None)
-        self.nominal_regime = nominal
-        self.gated_regimes = tuple(r.id for r in spec.regimes if r.fault_response and r.id != nominal)
+        # The spec's derived facts, shared with the runtime and the proofs (spec.facts).
+        self.fr_regimes = spec.facts.fr_regimes
+        self.nominal_regime = spec.facts.nominal_regime
+        self.gated_regimes = spec.facts.offnominal_regimes
         self.regime_triggers = _first_seen(t.trigger for t in spec.regime_transitions)
         self.bus_triggers = _first_seen(t.trigger for t in spec.bus.transitions)
         self.fd_rows = tuple(FdRow(i, m.status, m.combine, c)

@@ -43,7 +43,7 @@ def _autonomy_needs_one_active(world: World, ground: Ground) -> bool:
     both roles together with one fresh epoch, or after a completed handover), and no role
     command goes up in the same tick."""
     spec = world.spec
-    nominal = next((t.source for t in spec.regime_transitions if t.trigger == "fault_response"), None)
+    nominal = spec.facts.nominal_regime
     starts = {t.trigger for t in spec.regime_transitions if t.kind == "command" and t.target == nominal}
     active, passive = spec.maneuvering_role, spec.non_maneuvering_role
     for x, cmd in ground.items():

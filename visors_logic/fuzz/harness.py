@@ -40,7 +40,7 @@ from ..runtime import messages as _messages
 from ..runtime.agent import Agent
 from ..runtime.messages import Message, RoleSwitchCommand, ShutdownNotice, StateOfHealth, carries_role
 from ..runtime.state import AgentState, GroundCommand, StepOutputs
-from ..runtime.step import APP_STATUS, Runtime
+from ..runtime.step import Runtime
 from ..spec import ir
 
 BEHAVIOURS = ("deliver", "drop", "delay", "duplicate", "reorder")
@@ -254,12 +254,13 @@ class World:
         self._undelivered: dict[str, list] = {x: [] for x in self.ids}
         self.nominal = {c.id: c.nominal for c in spec.channels}
         self.momentary = frozenset(
-            c.channel for m in spec.monitors if m.status == APP_STATUS for c in m.conditions if c.channel)
+            c.channel for m in spec.monitors if m.status == spec.facts.app_status for c in m.conditions
+            if c.channel)
         self.steps: list[list] = []  # per tick: [step, snapshot before, per-member inputs/outputs]
         self.checker = checker
         self.violations: list = []
-        self.ground_regimes = frozenset(r.id for r in spec.regimes if not r.autonomous_transitions)
-        self.escape_mode = "escape" if "escape" in spec.mode else None
+        self.ground_regimes = frozenset(spec.facts.ground_regimes)
+        self.escape_mode = spec.facts.escape_mode
         self.ticks = 0
         self.crashed = False
 

@@ -38,7 +38,6 @@ from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, rule
 
 from ..runtime.state import GroundCommand
-from ..runtime.step import MODE_RESPONSE_TRIGGER
 from ..spec import ir
 from . import assumptions as A
 from .harness import FROM_SPEC, World, allowed_behaviours
@@ -120,7 +119,7 @@ def fault_catalog(spec: ir.Spec) -> list[tuple[str, object]]:
 
 
 def gnc_events(spec: ir.Spec) -> list[str]:
-    fr = set(MODE_RESPONSE_TRIGGER.values())
+    fr = set(spec.facts.mode_response_trigger.values())
     return [t.id for t in spec.triggers if t.source == "autonomous" and t.id not in fr]
 
 
@@ -265,7 +264,7 @@ def bring_up(world: World, start: str, active: str, in_force: tuple[str, ...]) -
         queue_checked(world, x, GroundCommand("role", role, epoch), in_force)
     _raise_first(world, world.tick())
     _command_next_nominal_mode(world, in_force)
-    nominal = next((t.source for t in spec.regime_transitions if t.trigger == "fault_response"), None)
+    nominal = spec.facts.nominal_regime
     go = next((t for t in spec.regime_transitions if t.kind == "command" and t.target == nominal
                and t.source == world.state(ids[0]).regime), None)
     if go is not None:
@@ -274,10 +273,11 @@ def bring_up(world: World, start: str, active: str, in_force: tuple[str, ...]) -
         _raise_first(world, world.tick())
     if start == "science":
         if _command_next_nominal_mode(world, in_force):
-            events = gnc_events(spec)
-            if events:
+            # the Transfer's target orbit is reached ([CONOPS]): Science
+            reached = spec.facts.gnc_event.get("orbit_reached") or next(iter(gnc_events(spec)), None)
+            if reached:
                 for x in ids:
-                    world.queue_event(x, events[0])
+                    world.queue_event(x, reached)
                 _raise_first(world, world.tick())
 
 

@@ -53,11 +53,11 @@ class Context:
         self.spec = spec
         self.runtime = runtime
         self.active = spec.maneuvering_role
-        self.autonomous = frozenset(r.id for r in spec.regimes if r.autonomous_transitions)
-        self.ground = frozenset(r.id for r in spec.regimes if not r.autonomous_transitions)
-        self.fr_regimes = frozenset(r.id for r in spec.regimes if r.fault_response)
-        nominal = next((t.source for t in spec.regime_transitions if t.trigger == "fault_response"), None)
-        self.offnominal = frozenset(r for r in self.fr_regimes if r != nominal)
+        facts = spec.facts
+        self.autonomous = frozenset(facts.autonomous_regimes)
+        self.ground = frozenset(facts.ground_regimes)
+        self.fr_regimes = frozenset(facts.fr_regimes)
+        self.offnominal = frozenset(facts.offnominal_regimes)
         self.hosts = spec.bus.hosts_software
         self.limit = spec.fault_response.l1.power_cycle_limit
         self.l3_status = spec.fault_response.l3.status

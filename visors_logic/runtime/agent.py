@@ -34,8 +34,14 @@ class Agent:
         self.db = TelemetryDB(spec, t0)
         self.statuses = dict(self.fd.healthy)
         self.seq = 0
-        self._isl = (spec.fault_response.l1.subsystems.index("isl")
-                     if "isl" in spec.fault_response.l1.subsystems else None)
+        # The link subsystem (monitors.yaml ``subsystems``, ``meaning: link``): while L1 has it
+        # off, no state of health goes out. None: the spec has no such subsystem (or L1 never
+        # turns it off).
+        link, powered = spec.facts.link_subsystem, spec.fault_response.l1.subsystems
+        self._isl = powered.index(link) if link in powered else None
+        # The own statuses the state of health shares (``meaning: planning`` / ``execution``).
+        self._planning = spec.facts.status.get("planning")
+        self._execution = spec.facts.status.get("execution")
 
     @property
     def maneuvering(self) -> bool:
@@ -82,6 +88,7 @@ class Agent:
 
     def state_of_health(self) -> StateOfHealth:
         s = self.statuses
-        return StateOfHealth(self.id, self.seq, bool(s.get("maneuver_planning_local", True)),
-                             bool(s.get("maneuver_execution_local", True)), self.state.role,
+        planning = s.get(self._planning, True) if self._planning else True
+        execution = s.get(self._execution, True) if self._execution else True
+        return StateOfHealth(self.id, self.seq, bool(planning), bool(execution), self.state.role,
                              self.state.mode, self.state.regime, self.state.epoch)

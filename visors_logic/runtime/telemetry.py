@@ -13,15 +13,20 @@ from typing import Any
 from ..spec import ir
 from .messages import Message, ShutdownNotice, StateOfHealth
 
-SINCE_REMOTE = "time_since_remote_msg_s"
-SHUTDOWN = "remote_shutdown_notice"
-REMOTE_PLANNING = "remote_maneuver_planning_ok"
-REMOTE_EXECUTION = "remote_maneuver_execution_ok"
-
 
 class TelemetryDB:
+    """The channels it fills from the link are the spec's (monitors.yaml ``meaning:``):
+    ``since_remote`` (seconds since the last message), ``remote_shutdown`` (the last message
+    was the remote's shutdown notice), ``remote_planning`` / ``remote_execution`` (the remote's
+    shared statuses). A spec without one of them simply has no such channel to fill."""
+
     def __init__(self, spec: ir.Spec, t0: float = 0.0):
         self.spec = spec
+        channel = spec.facts.channel
+        self.since_remote = channel.get("since_remote", "")
+        self.shutdown = channel.get("remote_shutdown", "")
+        self.remote_planning = channel.get("remote_planning", "")
+        self.remote_execution = channel.get("remote_execution", "")
         self.nominal = {c.id: c.nominal for c in spec.channels}
         self.values: dict[str, Any] = dict(self.nominal)
         self.last_remote_time = t0
@@ -41,12 +46,12 @@ class TelemetryDB:
             return  # delayed behind a newer message: it proves the link, but its content is old
         self.last_remote_seq = message.seq
         if isinstance(message, ShutdownNotice):
-            self._set(SHUTDOWN, True)
+            self._set(self.shutdown, True)
             return
-        self._set(SHUTDOWN, False)
+        self._set(self.shutdown, False)
         if isinstance(message, StateOfHealth):
-            self._set(REMOTE_PLANNING, message.maneuver_planning_ok)
-            self._set(REMOTE_EXECUTION, message.maneuver_execution_ok)
+            self._set(self.remote_planning, message.maneuver_planning_ok)
+            self._set(self.remote_execution, message.maneuver_execution_ok)
 
     def _set(self, channel: str, value: Any) -> None:
         if channel in self.values:
@@ -54,6 +59,6 @@ class TelemetryDB:
 
     def snapshot(self, t: float) -> dict[str, Any]:
         """The values FD reads at time ``t`` (derived channels brought up to date)."""
-        if SINCE_REMOTE in self.values:
-            self.values[SINCE_REMOTE] = max(0.0, t - self.last_remote_time)
+        if self.since_remote in self.values:
+            self.values[self.since_remote] = max(0.0, t - self.last_remote_time)
         return self.values

@@ -12,8 +12,9 @@ computed at load). Every backend reads these instead of deriving them again or n
   the nominal one), the fault-response, autonomous and ground-controlled regimes;
 * the mode classes: nominal and maneuvering modes.
 
-A fact the spec does not give is absent from its mapping (or ``None``); :func:`missing`
-lists those a backend needs, which ``load_spec`` reports located, with the fix.
+A fact the spec does not give is absent from its mapping (or ``None``),
+and :data:`REQUIRED` lists those a backend needs, which ``load_spec`` reports
+located, with the fix (:func:`visors_logic.spec.lint.backend_errors`).
 """
 from __future__ import annotations
 
@@ -37,7 +38,7 @@ def _frozen(d: dict[str, str]) -> Mapping[str, str]:
 class Implicit:
     """An id that has a meaning because its id is the meaning word (``check`` warns)."""
 
-    kind: str  # 'mode' | 'trigger'
+    kind: str  # 'mode' | 'trigger' | 'mirror' (then ``meaning`` is the mirrored status)
     id: str
     meaning: str
     loc: Location
@@ -79,6 +80,9 @@ class Facts:
     #: the maneuvering (active) and non-maneuvering (passive) role
     active_role: str
     passive_role: str
+    #: formation status -> the same status in the remote's view (``mirror:`` in monitors.yaml,
+    #: both directions); a formation status not in it is shared by both views (the link)
+    mirror: Mapping[str, str]
     #: ids whose meaning comes from their id alone (``check`` warns about each)
     implicit: tuple[Implicit, ...] = ()
 
@@ -120,6 +124,21 @@ def derive(spec: Spec) -> Facts:
                    None)
     fr_regimes = tuple(r.id for r in spec.regimes if r.fault_response)
     roles = spec.roles
+    mirror: dict[str, str] = {}
+    for s in spec.statuses:
+        if s.mirror:
+            mirror.setdefault(s.id, s.mirror)
+            mirror.setdefault(s.mirror, s.id)
+    if not mirror:
+        # DECISION (implicit mirrors): a spec that pairs no status by ``mirror:`` pairs its
+        # formation statuses by name, x_local <-> x_remote ([FM] Table 4's "(Local)" and
+        # "(Remote)"); check warns about each pair.
+        formation = {s.id: s for s in spec.statuses if s.group == "formation"}
+        for ident, s in formation.items():
+            if ident.endswith("_local") and ident[:-6] + "_remote" in formation:
+                other = ident[:-6] + "_remote"
+                mirror[ident], mirror[other] = other, ident
+                implicit.append(Implicit("mirror", ident, other, s.loc))
     return Facts(
         mode=_frozen(modes),
         mode_response_trigger=_frozen({k: v for k, v in triggers.items() if k in V.FIRING_MODE_RESPONSES}),
@@ -137,6 +156,7 @@ def derive(spec: Spec) -> Facts:
         nominal_modes=tuple(m.id for m in spec.modes if m.nominal),
         active_role=next((r.id for r in roles if r.maneuvers), ""),
         passive_role=next((r.id for r in roles if not r.maneuvers), ""),
+        mirror=_frozen(mirror),
         implicit=tuple(implicit),
     )
 

@@ -191,6 +191,7 @@ class Status:
     error: str = ""  # 'hw' | 'sw' for subsystem statuses
     loc: Location = _loc()
     meaning: str = ""  # one of vocabulary.STATUS_MEANINGS, or ""
+    mirror: str = ""  # this status in the remote's view ("" = shared, or see Facts.mirror)
 
 
 @dataclass(frozen=True)

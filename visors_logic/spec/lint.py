@@ -236,6 +236,14 @@ def backend_errors(spec: ir.Spec) -> list[Diagnostic]:
 def implicit_meanings(spec: ir.Spec) -> list[Diagnostic]:
     """Ids that have a meaning only because the id is the meaning word (vocabulary.py,
     DECISION (implicit meanings)): valid, but a rename would silently lose the meaning."""
-    return [_warn(i.loc, f"{i.kind} {i.id!r} has meaning {i.meaning!r} only because of its id",
-                  f"write 'meaning: {i.meaning}' on it ({_WHERE[i.kind]}), so renaming it keeps "
-                  "the meaning") for i in spec.facts.implicit]
+    out = []
+    for i in spec.facts.implicit:
+        if i.kind == "mirror":
+            out.append(_warn(i.loc, f"status {i.id!r} is paired with {i.meaning!r} (the remote's "
+                             "view) only because of their ids", f"write 'mirror: {i.meaning}' on it "
+                             f"({_WHERE['status']}), so renaming them keeps the pair"))
+        else:
+            out.append(_warn(i.loc, f"{i.kind} {i.id!r} has meaning {i.meaning!r} only because of "
+                             f"its id", f"write 'meaning: {i.meaning}' on it ({_WHERE[i.kind]}), so "
+                             "renaming it keeps the meaning"))
+    return out

@@ -312,6 +312,25 @@ class _Builder:
         self.out = Collector()
         self.subsystems: tuple[ir.Subsystem, ...] = ()
 
+    def mirrors(self, items: Seq, statuses: dict[str, Node]) -> None:
+        """``mirror:`` pairs two distinct formation statuses, consistently in both directions."""
+        pair: dict[str, str] = {}
+        for s in items:
+            if "mirror" not in s:
+                continue
+            other = s["mirror"]
+            if not self.ref(s, "mirror", statuses, "status"):
+                continue
+            if other == s["id"] or s["group"] != "formation" or statuses[other]["group"] != "formation":
+                self.out.error(s.at("mirror"), f"mirror of {s['id']!r} must be another formation status",
+                               "pair a *local* formation status with its *remote* counterpart")
+                continue
+            for a, b in ((s["id"], other), (other, s["id"])):
+                if pair.get(a, b) != b:
+                    self.out.error(s.at("mirror"), f"status {a!r} is mirrored by both {pair[a]!r} and "
+                                   f"{b!r}", "give each status one mirror")
+                pair.setdefault(a, b)
+
     # -- helpers
     def meanings(self, items: Seq, what: str) -> None:
         """A meaning names one id: two ids of a kind may not declare the same meaning."""
@@ -669,7 +688,8 @@ class _Builder:
                 self.ref(s, "subsystem", declared, "subsystem (declare it under 'subsystems')")
             out_statuses.append(ir.Status(s["id"], s["group"], s["polarity"], s.get("title", s["id"]),
                                           s.get("subsystem", ""), s.get("error", ""), s.loc,
-                                          s.get("meaning", "")))
+                                          s.get("meaning", ""), s.get("mirror", "")))
+        self.mirrors(doc["statuses"], statuses)
         if declared is not None:
             self.subsystems = tuple(ir.Subsystem(n["id"], n.get("title", n["id"]), n.loc,
                                                  n.get("meaning", "")) for n in doc["subsystems"])

@@ -155,6 +155,8 @@ MONITORS = _file("monitors", {
         "error": {"type": "string", "enum": ["hw", "sw"]},
         "title": TEXT,
         "meaning": meaning(V.STATUS_MEANINGS, "status"),
+        "mirror": {**ID, "description": "The formation status that is this one in the remote's view "
+                   "(FSW App Local <-> FSW App Remote); a formation status without one is shared."},
     }, ["id", "group", "polarity"]), 1),
     "monitors": array(obj({
         "status": ID,

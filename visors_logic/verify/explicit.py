@@ -148,11 +148,11 @@ class Explorer:
         self.choices: list[Choice] = self.model.choices
         self.link = spec.link
         self.ids = self.observer.ids
-        ground_regimes = {r.id for r in spec.regimes if not r.autonomous_transitions}
+        ground_regimes = frozenset(spec.facts.ground_regimes)
         self.ground_regimes = ground_regimes
         self.regime_into_ground = {(t.source, t.trigger) for t in spec.regime_transitions
                                    if t.target in ground_regimes}
-        self.escape = "escape" if "escape" in spec.mode_ids else None
+        self.escape = spec.facts.escape_mode
         # The environment assumptions, as the formation model states them, compiled to Python.
         f = self.model.frame(0)
         self.model.add_inputs(f, 0)

@@ -213,14 +213,14 @@ def _role_epoch_fresh(model: FormationModel, f: Frame):
 
 
 def _roles_only_on_ground(model: FormationModel, f: Frame):
-    ground = [r.id for r in model.spec.regimes if not r.autonomous_transitions]
+    ground = model.spec.facts.ground_regimes
     both = z3.And(*[model.in_regimes(m, ground) for m in f.members])
     return z3.And(*[z3.Implies(model.ground_is(f, x, "role__"), both) for x in MEMBERS])
 
 
 def _autonomy_needs_one_active(model: FormationModel, f: Frame):
     enc = model.enc
-    nominal = next((t.source for t in model.spec.regime_transitions if t.trigger == "fault_response"), None)
+    nominal = model.spec.facts.nominal_regime
     starts = [t.trigger for t in model.spec.regime_transitions
               if t.kind == "command" and t.target == nominal]
     a, p = enc.role_c(enc.active), enc.role_c(enc.passive)

@@ -26,7 +26,7 @@ def _fresh(model: FormationModel, f: Frame, x: int):
 
 def _outside(model: FormationModel, f: Frame):
     """Some member is outside the ground-controlled regime(s)."""
-    ground = [r.id for r in model.spec.regimes if not r.autonomous_transitions]
+    ground = model.spec.facts.ground_regimes
     return z3.Or(*[z3.Not(model.in_regimes(m, ground)) for m in f.members])
 
 
@@ -45,7 +45,7 @@ def candidates(model: FormationModel) -> dict[str, Pred]:
     boot_role = enc.role_c(enc.passive)
     hosts = enc.bus_c(spec.bus.hosts_software)
     priorities = sorted({-1, fr.l1.priority, fr.l3.priority, *(r.priority for r in fr.l2.rows)})
-    ground = [r.id for r in spec.regimes if not r.autonomous_transitions]
+    ground = spec.facts.ground_regimes
     for x in MEMBERS:
         def m(f, x=x):
             return f.members[x]

@@ -55,7 +55,8 @@ def _power_cycles(M: FormationModel, f: Frame):
 # ---------------------------------------------------------------- step properties
 
 def _nominal_or_safe(M: FormationModel, mode):
-    modes = [m.id for m in M.spec.modes if m.nominal] + ["safe"]
+    facts = M.spec.facts
+    modes = [*facts.nominal_modes, facts.safe_mode]
     return M.enc.is_one_of(mode, modes, M.enc.mode_c)
 
 
@@ -68,20 +69,20 @@ def _cam_flown_when_needed(M: FormationModel, f: Frame, g: Frame, outs):
         o, d = outs[x], outs[x]["decision"]
         asked = z3.And(o["executed"], d["level"] == enc.lvl("L3"), d["mode_resp"] == enc.mresp("escape"),
                        _nominal_or_safe(M, o["mode_before_fr"]), f.members[x]["cams"] == 0)
-        parts.append(z3.Implies(asked, o["mode_after_fr"] == enc.mode_c("escape")))
+        parts.append(z3.Implies(asked, o["mode_after_fr"] == enc.mode_c(M.spec.facts.mode["escape"])))
     return z3.And(*parts)
 
 
 def _safe_response_executed(M: FormationModel, f: Frame, g: Frame, outs):
     """An executed Switch to Safe takes a member in a nominal mode to Safe."""
     enc = M.enc
-    nominal = [m.id for m in M.spec.modes if m.nominal]
+    nominal = M.spec.facts.nominal_modes
     parts = []
     for x in MEMBERS:
         o, d = outs[x], outs[x]["decision"]
         asked = z3.And(o["executed"], d["mode_resp"] == enc.mresp("switch_to_safe"),
                        enc.is_one_of(o["mode_before_fr"], nominal, enc.mode_c))
-        parts.append(z3.Implies(asked, o["mode_after_fr"] == enc.mode_c("safe")))
+        parts.append(z3.Implies(asked, o["mode_after_fr"] == enc.mode_c(M.spec.facts.safe_mode)))
     return z3.And(*parts)
 
 
@@ -90,8 +91,7 @@ def _no_handover_without_link(M: FormationModel, f: Frame, g: Frame, outs):
     inputs of the L2 table all working). The dying app's delegation (row 1) is the exception
     principle 5 allows, and goes through the shutdown notice, not this FR execution."""
     enc = M.enc
-    from .tables import L2Checker
-    mirror = L2Checker.mirror_map_of(M.spec.fault_response.l2.inputs)
+    mirror = tables.mirror_map(M.spec)
     link = [n for n, m in mirror.items() if n == m]
     parts = []
     for x in MEMBERS:

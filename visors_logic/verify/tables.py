@@ -11,7 +11,6 @@ from dataclasses import dataclass
 
 import z3
 
-from ..runtime.step import APP_STATUS
 from ..spec import ir
 from .encode import MemberEncoding
 from .exprs import interpret, z3_vars
@@ -23,6 +22,14 @@ class TableVerdict:
     holds: bool
     witness: dict | None = None
     detail: str = ""
+
+
+def mirror_map(spec: ir.Spec) -> dict[str, str]:
+    """Each L2 input's counterpart in the remote's view (``spec.facts.mirror``: FSW App Local
+    <-> FSW App Remote, ...); an input without one is shared by both views (the link)."""
+    inputs = spec.fault_response.l2.inputs
+    mirror = spec.facts.mirror
+    return {n: mirror[n] if mirror.get(n) in inputs else n for n in inputs}
 
 
 class L2Checker:
@@ -85,21 +92,8 @@ class L2Checker:
             return TableVerdict(False, w, f"{bad} on input {w['inputs']}")
         return TableVerdict(True)
 
-    @staticmethod
-    def mirror_map_of(inputs) -> dict[str, str]:
-        """Each input's counterpart in the remote's view: *_local <-> *_remote; others shared."""
-        out = {}
-        for n in inputs:
-            if n.endswith("_local") and n[:-6] + "_remote" in inputs:
-                out[n] = n[:-6] + "_remote"
-            elif n.endswith("_remote") and n[:-7] + "_local" in inputs:
-                out[n] = n[:-7] + "_local"
-            else:
-                out[n] = n
-        return out
-
     def mirror_map(self) -> dict[str, str]:
-        return self.mirror_map_of(self.inputs)
+        return mirror_map(self.spec)
 
     def congruent(self) -> TableVerdict:
         """Mirrored views give paired role responses and equal mode responses.
@@ -113,7 +107,8 @@ class L2Checker:
         b = self.bits("x_")
         mb = {n: b[mirror[n]] for n in self.inputs}
         shared = [n for n in self.inputs if mirror[n] == n]
-        app_pair = [b[APP_STATUS], b[mirror[APP_STATUS]]] if APP_STATUS in b else []
+        app = self.spec.facts.app_status
+        app_pair = [b[app], b[mirror[app]]] if app in b else []
         pre = [b[n] for n in shared] + ([z3.Or(*app_pair)] if app_pair else [])
         a = self.l2(b, enc.role_c(enc.active))
         p = self.l2(mb, enc.role_c(enc.passive))

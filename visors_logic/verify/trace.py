@@ -13,7 +13,6 @@ from typing import Any
 
 import z3
 
-from ..runtime.step import APP_STATUS
 from .encode import NONE
 from .formation import MEMBERS, FormationModel, Frame
 
@@ -72,7 +71,8 @@ def decode(fm: FormationModel, trace, names: tuple[str, ...] | None = None) -> d
                     entry["ground_epoch"] = _val(model, inp["ground_epoch"])
                 row["inputs"].append(entry)
         steps.append(row)
-    return {"failing_step": trace.failing_step, "members": list(names), "steps": steps}
+    return {"failing_step": trace.failing_step, "members": list(names), "steps": steps,
+            "app_status": fm.spec.facts.app_status}
 
 
 def _none(v):
@@ -92,7 +92,7 @@ def table(cex: dict) -> str:
                          m["mode"], m["role"], m["regime"], str(m["epoch"]),
                          ",".join(("flag" if s["kind"] == "flag" else "") + f"e{s['epoch']}"
                                   for s in link["in_flight"]) or "-",
-                         _inputs_text(inp) if inp else ""))
+                         _inputs_text(inp, cex.get("app_status", "")) if inp else ""))
     widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows]
     lines.insert(1, "  ".join("-" * w for w in widths))
@@ -100,7 +100,7 @@ def table(cex: dict) -> str:
     return "\n".join(lines)
 
 
-def _inputs_text(inp: dict) -> str:
+def _inputs_text(inp: dict, app_status: str = "") -> str:
     parts = []
     if inp["ground"]:
         g = inp["ground"].replace("__", ":")
@@ -115,9 +115,9 @@ def _inputs_text(inp: dict) -> str:
         parts.append("bus warning")
     if inp["diagnosis_changed"]:
         parts.append("FD: " + (",".join(inp["unhealthy"]) or "healthy"))
-    elif APP_STATUS in inp["unhealthy"]:
+    elif app_status and app_status in inp["unhealthy"]:
         # An unreported diagnosis does not reach FR; only the assert handler reads it.
-        parts.append(f"FSW assert ({APP_STATUS}=0)")
+        parts.append(f"FSW assert ({app_status}=0)")
     if inp["delivered"]:
         parts.append("rx slot " + ",".join(map(str, inp["delivered"])))
     return "; ".join(parts)

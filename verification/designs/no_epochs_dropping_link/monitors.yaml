@@ -62,13 +62,16 @@ statuses:
   # true = working (the table's 1); the monitor diagnoses the "Not Running/Not Working" fault.
   # `meaning:` app: the status the FSW assert handler reads (false: the app is stopping, [FM]
   # Multi-Agent Fault Handling); planning / execution: the own statuses a member sends in its
-  # state of health, which the remote reads as its *_remote statuses ([FM] Figure 10).
-  - {id: fsw_app_local, group: formation, polarity: working, title: "FSW App Running (Local)", meaning: app}
+  # state of health, which the remote reads as its *_remote statuses ([FM] Figure 10). `mirror:`
+  # is the same status in the remote's view ([FM] Table 4 "(Local)"/"(Remote)"): the L2 table's
+  # congruence is checked on mirrored views; a formation status without one (ISL Connected) is
+  # shared by both views.
+  - {id: fsw_app_local, group: formation, polarity: working, title: "FSW App Running (Local)", meaning: app, mirror: fsw_app_remote}
   - {id: isl_connected, group: formation, polarity: working, title: "ISL Connected"}
   - {id: fsw_app_remote, group: formation, polarity: working, title: "FSW App Running (Remote)"}
-  - {id: maneuver_planning_local, group: formation, polarity: working, title: "Maneuver Planning Working (Local)", meaning: planning}
+  - {id: maneuver_planning_local, group: formation, polarity: working, title: "Maneuver Planning Working (Local)", meaning: planning, mirror: maneuver_planning_remote}
   - {id: maneuver_planning_remote, group: formation, polarity: working, title: "Maneuver Planning Working (Remote)"}
-  - {id: maneuver_execution_local, group: formation, polarity: working, title: "Maneuver Execution Working (Local)", meaning: execution}
+  - {id: maneuver_execution_local, group: formation, polarity: working, title: "Maneuver Execution Working (Local)", meaning: execution, mirror: maneuver_execution_remote}
   - {id: maneuver_execution_remote, group: formation, polarity: working, title: "Maneuver Execution Working (Remote)"}
   # Formation safety (L3): "imminent collision / passive safety violation" [FM] Figure 11.
   - {id: collision_risk, group: safety, polarity: fault, title: "Collision risk (passive safety violation)"}
