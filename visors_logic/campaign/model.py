@@ -62,17 +62,15 @@ class CampaignError(SpecError):
 
 
 _pair = {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2}
-DIST = {"oneOf": [
+_KINDS = ("uniform", "loguniform", "normal", "integer", "choice")
+#: A constant, or a mapping with exactly one of _KINDS (checked in _check_dists, located).
+DIST = {"anyOf": [
     {"type": ["number", "string", "boolean", "null"]},
-    {"type": "object", "additionalProperties": False, "required": ["uniform"], "properties": {"uniform": _pair}},
-    {"type": "object", "additionalProperties": False, "required": ["loguniform"],
-     "properties": {"loguniform": _pair}},
-    {"type": "object", "additionalProperties": False, "required": ["normal"],
-     "properties": {"normal": _pair, "min": {"type": "number"}, "max": {"type": "number"}}},
-    {"type": "object", "additionalProperties": False, "required": ["integer"],
-     "properties": {"integer": {"type": "array", "items": {"type": "integer"}, "minItems": 2, "maxItems": 2}}},
-    {"type": "object", "additionalProperties": False, "required": ["choice"],
-     "properties": {"choice": {"type": "array", "minItems": 1},
+    {"type": "object", "additionalProperties": False, "minProperties": 1,
+     "properties": {"uniform": _pair, "loguniform": _pair, "normal": _pair,
+                    "min": {"type": "number"}, "max": {"type": "number"},
+                    "integer": {"type": "array", "items": {"type": "integer"}, "minItems": 2, "maxItems": 2},
+                    "choice": {"type": "array", "minItems": 1},
                     "weights": {"type": "array", "items": {"type": "number", "minimum": 0}}}},
 ]}
 _prob = {"type": "number", "minimum": 0, "maximum": 1}
@@ -217,7 +215,19 @@ def _dist_param(name: str, node: Any, loc: Location, out: Collector) -> Param | 
     """The latent coordinate of a distribution (None for a constant)."""
     if not isinstance(node, dict):
         return None
-    (kind,) = [k for k in node if k in ("uniform", "loguniform", "normal", "integer", "choice")]
+    kinds = [k for k in node if k in _KINDS]
+    if len(kinds) != 1:
+        out.error(loc, f"{name}: a distribution names exactly one of {', '.join(_KINDS)}"
+                  + (f", not {' and '.join(kinds)}" if kinds else ""),
+                  "write e.g. {uniform: [lo, hi]} or {choice: [a, b]}")
+        return None
+    kind = kinds[0]
+    extra = [k for k in node if k != kind and not (kind == "normal" and k in ("min", "max"))
+             and not (kind == "choice" and k == "weights")]
+    if extra:
+        out.error(loc, f"{name}: {', '.join(extra)} does not go with {kind}",
+                  "min/max go with normal, weights with choice")
+        return None
     a = node[kind]
     if kind in ("uniform", "loguniform", "integer"):
         lo, hi = a
