@@ -32,7 +32,6 @@ closures for the runtime) and the Z3 backend in ``visors_logic.verify``.
 """
 from __future__ import annotations
 
-import math
 import operator
 import re
 from collections.abc import Callable, Mapping
@@ -546,6 +545,3 @@ def evaluate(expr: Expr, env: Env) -> Any:
     """Evaluate ``expr`` once in ``env`` (convenience for tests and tools)."""
     return compile_python(expr)(env)
 
-
-def is_finite_number(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
