@@ -291,3 +291,23 @@ def test_every_8_bit_table_value_stays_in_bounds_under_sanitizers(generated, mod
     run = subprocess.run([str(exe)], capture_output=True, text=True,
                          env=dict(os.environ, ASAN_OPTIONS="detect_leaks=0"))
     assert run.returncode == 0, run.stderr[-3000:]
+
+
+def test_features_the_tables_cannot_hold_are_refused_with_file_and_line(repo, tmp_path, capsys):
+    """The 2022 ConOps variant has an L3 override, an auto-switch and a holding period (and
+    general monitor expressions): generate refuses the C (and F´) backend, naming where each is."""
+    from visors_logic.cli import main
+
+    spec_dir = repo / "spec" / "visors_conops2022"
+    assert main(["generate", str(spec_dir), "--out", str(tmp_path / "o"), "--backend", "c"]) == 2
+    err = capsys.readouterr().err
+    assert "nothing was written" in err and not (tmp_path / "o").exists()
+    lines = (spec_dir / "fault_response.yaml").read_text().splitlines()
+    for key, what in (("l3", "L3 active_override"), ("auto_switch", "auto_switch"), ("holding", "holding period")):
+        m = re.search(rf"fault_response\.yaml:(\d+):\d+: the {what}", err)
+        assert m, (what, err)
+        n = int(m.group(1))
+        # The location is inside the YAML block of that key: the nearest key above it at the top level.
+        block = next(line for line in reversed(lines[:n]) if re.match(r"^\w+:", line))
+        assert block.startswith(f"{key}:"), (what, n, block)
+    assert re.search(r"monitors\.yaml:\d+:\d+\) is a general 'when' expression", err)

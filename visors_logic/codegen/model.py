@@ -405,7 +405,8 @@ _KNOWN = {
     "Bus": {"states", "initial", "hosts_software", "transitions"},
     "BusTransition": {"id", "source", "target", "trigger", "kind", "warning_s"},
     # meaning: read through spec.facts (the backends name no id)
-    "Status": {"id", "group", "polarity", "title", "subsystem", "error", "meaning"},
+    # mirror: the remote's view of a formation status, read by verify (L2 congruence), not by the runtime
+    "Status": {"id", "group", "polarity", "title", "subsystem", "error", "meaning", "mirror"},
     "Channel": {"id", "type", "unit", "source", "nominal", "title", "meaning"},
     "Variable": {"id", "type", "initial"},
     "Mode": {"id", "title", "nominal", "maneuvers", "meaning"},
