@@ -188,8 +188,9 @@ def _parser() -> argparse.ArgumentParser:
     check.add_argument("--quiet", "-q", action="store_true", default=argparse.SUPPRESS,
                        help="print nothing when valid")
     check.add_argument("--strict", action="store_true", help="treat warnings as errors (exit 2)")
-    check.add_argument("--format", choices=("text", "json"), default="text",
-                       help="json: one object on stdout with errors, warnings and counts")
+    check.add_argument("--format", choices=("text", "json", "sarif"), default="text",
+                       help="json: one object on stdout with errors, warnings and counts; sarif: a SARIF "
+                            "2.1.0 log (errors, warnings, notes at file:line:column)")
     check.set_defaults(func=cmd_check)
 
     decide = sub.add_parser("decide", help="print the fault response for one situation",
@@ -263,6 +264,10 @@ def cmd_check(args) -> int:
             _print_json({"spec_dir": str(args.spec_dir), "valid": False, "strict": args.strict,
                          "errors": [d.as_dict() for d in exc.diagnostics], "warnings": []})
             return exit_code(exc)
+        if args.format == "sarif":
+            from .sarif import from_diagnostics
+            _print_json(from_diagnostics(exc.diagnostics, spec_dir=str(args.spec_dir)))
+            return exit_code(exc)
         raise
     warnings = lint.warnings(spec)
     notes = _codegen_notes(spec)
@@ -275,6 +280,10 @@ def cmd_check(args) -> int:
                      "strict": args.strict, "errors": [], "warnings": [],
                      key: [d.as_dict() for d in warnings], "summary": _summary(spec),
                      "notes": [d.as_dict() for d in notes]})
+        return EXIT_BAD_INPUT if failed else EXIT_OK
+    if args.format == "sarif":
+        from .sarif import from_diagnostics
+        _print_json(from_diagnostics(warnings, notes, spec_dir=str(args.spec_dir)))
         return EXIT_BAD_INPUT if failed else EXIT_OK
     for d in (*warnings, *notes):
         print(d, file=sys.stderr)

@@ -93,8 +93,10 @@ def test_junit(tmp_path, repo):
     out = tmp_path / "r.xml"
     assert main(["prove", str(repo / "spec" / "visors"), "--only", "l2", "--format", "junit",
                  "--out", str(out)]) == 0
-    suite = ET.parse(out).getroot()
-    assert suite.tag == "testsuite" and suite.get("failures") == "0" and int(suite.get("tests")) == 4
+    root = ET.parse(out).getroot()  # <testsuites> holding one <testsuite> (visors_logic/junit.py)
+    suite = root.find("testsuite")
+    assert root.tag == "testsuites" and suite is not None
+    assert suite.get("failures") == "0" and int(suite.get("tests")) == 4
 
 
 def test_exit_codes(tmp_path, repo, capsys):

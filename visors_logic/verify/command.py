@@ -13,7 +13,8 @@ def register(sub) -> None:
     p = sub.add_parser("prove", help="prove the safety properties of a spec (exit 0 all proved, 1 not, 2 invalid)")
     p.add_argument("spec_dir", type=Path, nargs="?",
                    help="the spec directory (optional with --list: then the built-in properties)")
-    p.add_argument("--format", choices=("text", "json", "junit"), default="text")
+    p.add_argument("--format", choices=("text", "json", "junit", "sarif"), default="text",
+                   help="sarif: a SARIF 2.1.0 log, each property a result at its file:line")
     p.add_argument("--out", type=Path, help="write the report here instead of stdout")
     p.add_argument("--only", nargs="+", metavar="NAME",
                    help="check only these properties (a prefix such as 'l2' selects a group)")
@@ -106,7 +107,12 @@ def run(args) -> int:
     if args.format == "json":
         text = report.to_json(spec.name, str(args.spec_dir), results, options, reach)
     elif args.format == "junit":
-        text = report.to_junit(spec.name, results)
+        text = report.to_junit(spec.name, results, spec, props_all)
+    elif args.format == "sarif":
+        import json
+
+        from ..sarif import from_prove
+        text = json.dumps(from_prove(spec, results, props_all), indent=2)
     else:
         text = report.to_text(spec.name, results, args.verbose, reach)
     if args.out:

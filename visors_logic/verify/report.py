@@ -11,7 +11,6 @@ import os
 import re
 from collections.abc import Iterable
 from pathlib import Path
-from xml.sax.saxutils import escape, quoteattr
 
 import yaml
 
@@ -97,25 +96,27 @@ def to_text(spec_name: str, results: list[Result], verbose: bool = False,
     return "\n".join(lines)
 
 
-def to_junit(spec_name: str, results: list[Result]) -> str:
-    s = summary(results)
-    failures = s["violated"] + s["bounded"] + s["unknown"]
-    out = ['<?xml version="1.0" encoding="UTF-8"?>',
-           f'<testsuite name={quoteattr("prove " + spec_name)} tests="{len(results)}" '
-           f'failures="{failures}" errors="0" time="{s["seconds"]:.3f}">']
+def to_junit(spec_name: str, results: list[Result], spec=None, catalogue=()) -> str:
+    """JUnit XML (:mod:`visors_logic.junit`): one test case per property, failing unless proved;
+    with ``spec`` (and the property ``catalogue``) each case names the file:line of the
+    property's entry (or of the spec element a built-in property is about)."""
+    from ..junit import Case, Suite, to_xml
+    from ..sarif import property_location
+
+    where = {p.name: p.where for p in catalogue}
+    cases = []
     for r in results:
-        out.append(f'  <testcase classname={quoteattr(spec_name)} name={quoteattr(r.name)} time="{r.seconds:.3f}">')
+        loc = property_location(spec, r.name, where.get(r.name, "")) if spec is not None else None
+        failure = None
         if r.status != "proved":
             body = r.detail
             if r.counterexample and "steps" in r.counterexample:
                 body += "\n" + trace.table(r.counterexample)
-            out.append(f'    <failure type={quoteattr(r.status)} message={quoteattr(r.status + ": " + r.method)}>'
-                       f'{escape(body)}</failure>')
-        out.append(f"    <system-out>{escape('method: ' + r.method + '; assumes: ' + ', '.join(r.assumptions))}"
-                   "</system-out>")
-        out.append("  </testcase>")
-    out.append("</testsuite>")
-    return "\n".join(out) + "\n"
+            failure = (r.status, r.status + ": " + r.method, body)
+        cases.append(Case(r.name, spec_name, r.seconds, loc.file if loc else "", loc.line if loc else 0, failure,
+                          stdout="method: " + r.method + "; assumes: " + ", ".join(r.assumptions)))
+    props = {"spec": spec_name, **({"spec_dir": str(spec.source)} if spec is not None else {})}
+    return to_xml([Suite("prove " + spec_name, cases, package=spec_name, properties=props)])
 
 
 def _indent(text: str, n: int) -> str:
