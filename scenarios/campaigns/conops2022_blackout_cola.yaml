@@ -18,7 +18,7 @@ spec: ../../spec/visors_conops2022
 runs: 400
 seed: 7
 set:
-  duration_s: 5400
+  duration_s: 4200
   dynamics: roe
   faults: []
   timers: {hold_s: 60, buffer_s: 300}
