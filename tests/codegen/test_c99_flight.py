@@ -31,7 +31,7 @@ from .helpers import STRICT, CLib
 # MISRA C:2012 advisory rules whose findings the generated C keeps (documented in c99's
 # docstring and the README). Every other finding - any required or mandatory rule, or another
 # advisory one - fails the test.
-ADVISORY_KEPT = {"2.4", "2.5", "8.7", "12.1", "15.5"}
+ADVISORY_KEPT = {"2.4", "2.5", "8.7"}
 
 
 def _need(tool: str) -> str:

@@ -19,11 +19,11 @@ Flight-grade (issue 13, checked by tests/codegen/test_c99_flight.py):
 * every index read from a parameter table is bounds-checked with a defined fallback (see
   ``FALLBACKS`` below; an uplinked parameter out of range never reads out of bounds);
 * builds with ``-std=c99 -Wall -Wextra -Werror -pedantic -Wconversion -Wshadow`` on gcc and clang;
-* no MISRA C:2012 *required* finding from cppcheck's MISRA addon. Advisory findings that remain,
-  kept on purpose: 2.4 / 2.5 (unused tag / macro: the header declares the whole vocabulary for
-  the component that includes it), 8.7 (external linkage for tables a component reads), 12.1
-  (precedence made explicit would hurt the generated guards' legibility), 15.5 (early returns
-  in the table scans).
+* no MISRA C:2012 *required* (or mandatory) finding from cppcheck's MISRA addon, and no
+  advisory one but three kept on purpose (deviations): 2.4 / 2.5 (unused tag / macro: the
+  header declares the spec's whole vocabulary for the component that includes it) and 8.7
+  (external linkage of tables and functions used by no other file of the library: they are
+  its interface to the F´ component). Every function has a single exit (15.5).
 
 A spec feature the tables cannot hold (a general monitor ``when:``, ``auto_switch``,
 ``holding``, the L3 ``active_override``) is refused with its file:line, not approximated.
@@ -661,11 +661,11 @@ class _Writer:
            f"    uint8_t role, uint8_t regime, const bool subsystem_on[{P}N_SUBSYSTEMS],",
            f"    const uint8_t power_cycles[{P}N_SUBSYSTEMS], int32_t episode_priority,",
            f"    {p}decision_t *out)",
-           "{", "    uint32_t k;", "    bool found = false;",
+           "{",
+           f"    const bool runs = (regime < {P}N_REGIMES) && {p}regime_fault_response[regime];",
+           "    uint32_t k;", "    bool found = false;",
            f"    {p}decision_clear(out);",
-           f"    if ((regime >= {P}N_REGIMES) || !{p}regime_fault_response[regime]) {{",
-           "        return;", "    }",
-           "    for (k = 0u; (k < 3u) && !found; ++k) {",
+           "    for (k = 0u; runs && (k < 3u) && !found; ++k) {",
            "        const uint8_t level = t->order[k];",
            f"        switch (((level >= (uint8_t){P}LEVEL_L1) && (level <= (uint8_t){P}LEVEL_L3)) ? level",
            f"                : {p}fr_default_tables.order[k]) {{",
@@ -691,45 +691,50 @@ class _Writer:
                "}", ""])
         w([f"static bool {p}guard(uint8_t id, uint8_t mode, uint8_t role, uint8_t regime, const int32_t *vars,",
            "    const bool *statuses)", "{",
+           "    bool holds = false;",
            "    (void)mode;", "    (void)role;", "    (void)regime;", "    (void)vars;", "    (void)statuses;",
            "    switch (id) {"])
         for k, code in enumerate(self.guards, start=1):
             users = [t for t in m.guarded_transitions if self.guard_of[t.id] == k]
             L.append(f"    case {k}: /* {one_line(users[0].guard_text, True)} ({', '.join(t.id for t in users)}) */")
-            L.append(f"        return {code};")
-        w(["    default:", "        return false;", "    }", "}", "",
+            L.append(f"        holds = {code};")
+            L.append("        break;")
+        w(["    default:", "        holds = false;", "        break;", "    }", "    return holds;", "}", "",
            f"int32_t {p}mode_fire(uint8_t *mode, int32_t vars[{P}N_VARS], uint8_t trigger, uint8_t origin,",
            f"    uint8_t role, uint8_t regime, const bool statuses[{P}N_STATUSES])",
            "{",
            f"    const uint8_t want = (origin == {P}ORIGIN_GROUND) ? {P}KIND_COMMAND : {P}KIND_AUTONOMOUS;",
+           f"    int32_t fired = {P}NO_TRANSITION;",
            "    uint32_t i;", "    uint32_t k;",
-           f"    for (i = 0u; i < {P}N_MODE_TRANSITIONS; ++i) {{",
-           f"        if ({p}mt_source[i] != *mode || {p}mt_trigger[i] != trigger || {p}mt_kind[i] != want) {{",
-           "            continue;", "        }",
-           f"        if (want == {P}KIND_AUTONOMOUS"
-           f" && (regime >= 32u || ({p}mt_regimes[i] & (1u << regime)) == 0u)) {{",
-           "            continue;", "        }",
-           f"        if ({p}mt_guard[i] != 0u && !{p}guard({p}mt_guard[i], *mode, role, regime, vars, statuses)) {{",
-           "            continue;", "        }",
-           f"        for (k = {p}mt_sets_start[i]; k < (uint32_t){p}mt_sets_start[i] + {p}mt_sets_count[i]; ++k) {{",
-           f"            vars[{p}mt_set_var[k]] = {p}mt_set_value[k];", "        }",
-           f"        *mode = {p}mt_target[i];", "        return (int32_t)i;", "    }",
-           f"    return {P}NO_TRANSITION;", "}", "",
+           f"    for (i = 0u; (i < {P}N_MODE_TRANSITIONS) && (fired < 0); ++i) {{",
+           f"        const bool edge = ({p}mt_source[i] == *mode) && ({p}mt_trigger[i] == trigger)"
+           f" && ({p}mt_kind[i] == want);",
+           f"        const bool allowed = (want != {P}KIND_AUTONOMOUS)",
+           f"            || ((regime < 32u) && (({p}mt_regimes[i] & ((uint32_t)1u << regime)) != 0u));",
+           f"        if (edge && allowed && (({p}mt_guard[i] == 0u)",
+           f"                || {p}guard({p}mt_guard[i], *mode, role, regime, vars, statuses))) {{",
+           f"            for (k = {p}mt_sets_start[i]; k < ((uint32_t){p}mt_sets_start[i] + {p}mt_sets_count[i]);"
+           " ++k) {",
+           f"                vars[{p}mt_set_var[k]] = {p}mt_set_value[k];", "            }",
+           f"            *mode = {p}mt_target[i];", "            fired = (int32_t)i;", "        }", "    }",
+           "    return fired;", "}", "",
            "/* ---------------------------------------------------------------- regimes, bus, roles */", "",
            f"int32_t {p}regime_fire(uint8_t *regime, uint8_t trigger)", "{",
+           f"    int32_t fired = {P}NO_TRANSITION;",
            "    uint32_t n;",
-           f"    for (n = {P}N_REGIME_TRANSITIONS; n > 0u; --n) {{ /* the last declared edge wins */",
+           f"    for (n = {P}N_REGIME_TRANSITIONS; (n > 0u) && (fired < 0); --n) {{ /* the last declared edge wins */",
            "        const uint32_t i = n - 1u;",
            f"        if (({p}rt_source[i] == *regime) && ({p}rt_trigger[i] == trigger)) {{",
-           f"            *regime = {p}rt_target[i];", "            return (int32_t)i;", "        }", "    }",
-           f"    return {P}NO_TRANSITION;", "}", "",
+           f"            *regime = {p}rt_target[i];", "            fired = (int32_t)i;", "        }", "    }",
+           "    return fired;", "}", "",
            f"int32_t {p}bus_fire(uint8_t *bus, uint8_t trigger)", "{",
+           f"    int32_t fired = {P}NO_TRANSITION;",
            "    uint32_t n;",
-           f"    for (n = {P}N_BUS_TRANSITIONS; n > 0u; --n) {{ /* the last declared edge wins */",
+           f"    for (n = {P}N_BUS_TRANSITIONS; (n > 0u) && (fired < 0); --n) {{ /* the last declared edge wins */",
            "        const uint32_t i = n - 1u;",
            f"        if (({p}bt_source[i] == *bus) && ({p}bt_trigger[i] == trigger)) {{",
-           f"            *bus = {p}bt_target[i];", "            return (int32_t)i;", "        }", "    }",
-           f"    return {P}NO_TRANSITION;", "}", "",
+           f"            *bus = {p}bt_target[i];", "            fired = (int32_t)i;", "        }", "    }",
+           "    return fired;", "}", "",
            f"static bool {p}accept_when(uint8_t mode, uint8_t role, uint8_t regime, const int32_t *vars,",
            "    const bool *statuses)", "{",
            "    (void)mode;", "    (void)role;", "    (void)regime;", "    (void)vars;", "    (void)statuses;",
@@ -739,7 +744,7 @@ class _Writer:
            f"    uint8_t regime, const int32_t vars[{P}N_VARS], const bool statuses[{P}N_STATUSES])",
            "{",
            f"    const bool allowed = {p}accept_when(mode, role, regime, vars, statuses);",
-           *(["    return message_epoch > epoch && allowed;"] if spec.role_switch.epochs else
+           *(["    return (message_epoch > epoch) && allowed;"] if spec.role_switch.epochs else
              ["    (void)message_epoch;", "    (void)epoch;", "    return allowed; /* epochs: false */"]),
            "}", "",
            f"bool {p}recv_switch_promotes(uint8_t role_response, uint8_t mode, uint8_t role, uint8_t regime,",
@@ -757,14 +762,12 @@ class _Writer:
            f"    for (i = 0u; i < {P}N_STATUSES; ++i) {{",
            f"        state->last[i] = {p}status_working[i];", "    }", "}", "",
            f"static bool {p}fd_holds(uint8_t op, double value, double threshold)", "{",
+           "    bool holds = false;",
            "    switch (op) {",
-           f"    case {P}CMP_EQ:", "        return value == threshold;",
-           f"    case {P}CMP_NE:", "        return value != threshold;",
-           f"    case {P}CMP_LT:", "        return value < threshold;",
-           f"    case {P}CMP_LE:", "        return value <= threshold;",
-           f"    case {P}CMP_GT:", "        return value > threshold;",
-           f"    case {P}CMP_GE:", "        return value >= threshold;",
-           "    default:", "        return false;", "    }", "}", "",
+           *[line for name, op in (("EQ", "=="), ("NE", "!="), ("LT", "<"), ("LE", "<="), ("GT", ">"), ("GE", ">="))
+             for line in (f"    case {P}CMP_{name}:", f"        holds = (value {op} threshold);", "        break;")],
+           "    default:", "        holds = false; /* an unknown comparison never holds */", "        break;", "    }",
+           "    return holds;", "}", "",
            f"bool {p}fd_step(const {p}fd_table_t *t, double period_s, {p}fd_state_t *state,",
            f"    double values[{P}N_SIGNALS], bool statuses[{P}N_STATUSES])",
            "{",

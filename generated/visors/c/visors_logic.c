@@ -491,13 +491,11 @@ void visors_fr_decide(const visors_fr_tables_t *t, const bool statuses[VISORS_N_
     const uint8_t power_cycles[VISORS_N_SUBSYSTEMS], int32_t episode_priority,
     visors_decision_t *out)
 {
+    const bool runs = (regime < VISORS_N_REGIMES) && visors_regime_fault_response[regime];
     uint32_t k;
     bool found = false;
     visors_decision_clear(out);
-    if ((regime >= VISORS_N_REGIMES) || !visors_regime_fault_response[regime]) {
-        return;
-    }
-    for (k = 0u; (k < 3u) && !found; ++k) {
+    for (k = 0u; runs && (k < 3u) && !found; ++k) {
         const uint8_t level = t->order[k];
         switch (((level >= (uint8_t)VISORS_LEVEL_L1) && (level <= (uint8_t)VISORS_LEVEL_L3)) ? level
                 : visors_fr_default_tables.order[k]) {
@@ -530,6 +528,7 @@ void visors_fr_decide(const visors_fr_tables_t *t, const bool statuses[VISORS_N_
 static bool visors_guard(uint8_t id, uint8_t mode, uint8_t role, uint8_t regime, const int32_t *vars,
     const bool *statuses)
 {
+    bool holds = false;
     (void)mode;
     (void)role;
     (void)regime;
@@ -537,67 +536,72 @@ static bool visors_guard(uint8_t id, uint8_t mode, uint8_t role, uint8_t regime,
     (void)statuses;
     switch (id) {
     case 1: /* transfer_target == 'science' (arrive_science) */
-        return (vars[VISORS_VAR_TRANSFER_TARGET] == VISORS_TRANSFER_TARGET_SCIENCE);
+        holds = (vars[VISORS_VAR_TRANSFER_TARGET] == VISORS_TRANSFER_TARGET_SCIENCE);
+        break;
     case 2: /* transfer_target == 'standby' (arrive_standby) */
-        return (vars[VISORS_VAR_TRANSFER_TARGET] == VISORS_TRANSFER_TARGET_STANDBY);
+        holds = (vars[VISORS_VAR_TRANSFER_TARGET] == VISORS_TRANSFER_TARGET_STANDBY);
+        break;
     case 3: /* not cam_done (escape_from_safe) */
-        return (!(vars[VISORS_VAR_CAM_DONE] != 0));
+        holds = (!(vars[VISORS_VAR_CAM_DONE] != 0));
+        break;
     default:
-        return false;
+        holds = false;
+        break;
     }
+    return holds;
 }
 
 int32_t visors_mode_fire(uint8_t *mode, int32_t vars[VISORS_N_VARS], uint8_t trigger, uint8_t origin,
     uint8_t role, uint8_t regime, const bool statuses[VISORS_N_STATUSES])
 {
     const uint8_t want = (origin == VISORS_ORIGIN_GROUND) ? VISORS_KIND_COMMAND : VISORS_KIND_AUTONOMOUS;
+    int32_t fired = VISORS_NO_TRANSITION;
     uint32_t i;
     uint32_t k;
-    for (i = 0u; i < VISORS_N_MODE_TRANSITIONS; ++i) {
-        if (visors_mt_source[i] != *mode || visors_mt_trigger[i] != trigger || visors_mt_kind[i] != want) {
-            continue;
+    for (i = 0u; (i < VISORS_N_MODE_TRANSITIONS) && (fired < 0); ++i) {
+        const bool edge = (visors_mt_source[i] == *mode) && (visors_mt_trigger[i] == trigger) && (visors_mt_kind[i] == want);
+        const bool allowed = (want != VISORS_KIND_AUTONOMOUS)
+            || ((regime < 32u) && ((visors_mt_regimes[i] & ((uint32_t)1u << regime)) != 0u));
+        if (edge && allowed && ((visors_mt_guard[i] == 0u)
+                || visors_guard(visors_mt_guard[i], *mode, role, regime, vars, statuses))) {
+            for (k = visors_mt_sets_start[i]; k < ((uint32_t)visors_mt_sets_start[i] + visors_mt_sets_count[i]); ++k) {
+                vars[visors_mt_set_var[k]] = visors_mt_set_value[k];
+            }
+            *mode = visors_mt_target[i];
+            fired = (int32_t)i;
         }
-        if (want == VISORS_KIND_AUTONOMOUS && (regime >= 32u || (visors_mt_regimes[i] & (1u << regime)) == 0u)) {
-            continue;
-        }
-        if (visors_mt_guard[i] != 0u && !visors_guard(visors_mt_guard[i], *mode, role, regime, vars, statuses)) {
-            continue;
-        }
-        for (k = visors_mt_sets_start[i]; k < (uint32_t)visors_mt_sets_start[i] + visors_mt_sets_count[i]; ++k) {
-            vars[visors_mt_set_var[k]] = visors_mt_set_value[k];
-        }
-        *mode = visors_mt_target[i];
-        return (int32_t)i;
     }
-    return VISORS_NO_TRANSITION;
+    return fired;
 }
 
 /* ---------------------------------------------------------------- regimes, bus, roles */
 
 int32_t visors_regime_fire(uint8_t *regime, uint8_t trigger)
 {
+    int32_t fired = VISORS_NO_TRANSITION;
     uint32_t n;
-    for (n = VISORS_N_REGIME_TRANSITIONS; n > 0u; --n) { /* the last declared edge wins */
+    for (n = VISORS_N_REGIME_TRANSITIONS; (n > 0u) && (fired < 0); --n) { /* the last declared edge wins */
         const uint32_t i = n - 1u;
         if ((visors_rt_source[i] == *regime) && (visors_rt_trigger[i] == trigger)) {
             *regime = visors_rt_target[i];
-            return (int32_t)i;
+            fired = (int32_t)i;
         }
     }
-    return VISORS_NO_TRANSITION;
+    return fired;
 }
 
 int32_t visors_bus_fire(uint8_t *bus, uint8_t trigger)
 {
+    int32_t fired = VISORS_NO_TRANSITION;
     uint32_t n;
-    for (n = VISORS_N_BUS_TRANSITIONS; n > 0u; --n) { /* the last declared edge wins */
+    for (n = VISORS_N_BUS_TRANSITIONS; (n > 0u) && (fired < 0); --n) { /* the last declared edge wins */
         const uint32_t i = n - 1u;
         if ((visors_bt_source[i] == *bus) && (visors_bt_trigger[i] == trigger)) {
             *bus = visors_bt_target[i];
-            return (int32_t)i;
+            fired = (int32_t)i;
         }
     }
-    return VISORS_NO_TRANSITION;
+    return fired;
 }
 
 static bool visors_accept_when(uint8_t mode, uint8_t role, uint8_t regime, const int32_t *vars,
@@ -616,7 +620,7 @@ bool visors_role_switch_accepted(int64_t message_epoch, int64_t epoch, uint8_t m
     uint8_t regime, const int32_t vars[VISORS_N_VARS], const bool statuses[VISORS_N_STATUSES])
 {
     const bool allowed = visors_accept_when(mode, role, regime, vars, statuses);
-    return message_epoch > epoch && allowed;
+    return (message_epoch > epoch) && allowed;
 }
 
 bool visors_recv_switch_promotes(uint8_t role_response, uint8_t mode, uint8_t role, uint8_t regime,
@@ -646,22 +650,31 @@ void visors_fd_reset(visors_fd_state_t *state)
 
 static bool visors_fd_holds(uint8_t op, double value, double threshold)
 {
+    bool holds = false;
     switch (op) {
     case VISORS_CMP_EQ:
-        return value == threshold;
+        holds = (value == threshold);
+        break;
     case VISORS_CMP_NE:
-        return value != threshold;
+        holds = (value != threshold);
+        break;
     case VISORS_CMP_LT:
-        return value < threshold;
+        holds = (value < threshold);
+        break;
     case VISORS_CMP_LE:
-        return value <= threshold;
+        holds = (value <= threshold);
+        break;
     case VISORS_CMP_GT:
-        return value > threshold;
+        holds = (value > threshold);
+        break;
     case VISORS_CMP_GE:
-        return value >= threshold;
+        holds = (value >= threshold);
+        break;
     default:
-        return false;
+        holds = false; /* an unknown comparison never holds */
+        break;
     }
+    return holds;
 }
 
 bool visors_fd_step(const visors_fd_table_t *t, double period_s, visors_fd_state_t *state,
