@@ -43,21 +43,17 @@ def _run(cmd: list[str], cwd: Path) -> subprocess.CompletedProcess:
     return proc
 
 
-def _fpp_files(directory: Path, deployment: str) -> list[str]:
-    names = [fprime.FRAMEWORK_RELPATH, f"fprime/{_module()}FaultManagement.fpp",
-             fprime.topology_relpath(deployment)]
+def _fpp_files(directory: Path, model) -> list[str]:
+    names = [fprime.FRAMEWORK_RELPATH, fprime.relpaths(model)[0],
+             fprime.topology_relpath(fprime.default_deployment(model))]
     return [str(directory / n) for n in names]
-
-
-def _module() -> str:
-    return "Visors"
 
 
 @pytest.fixture(scope="module")
 def dictionary(generated, model, tmp_path_factory) -> dict:
     """fpp-to-dict's dictionary of the generated example topology (after fpp-check accepts it)."""
     deployment = fprime.default_deployment(model)
-    files = _fpp_files(generated, deployment)
+    files = _fpp_files(generated, model)
     _run([_tool("fpp-check"), *files], generated)
     out = tmp_path_factory.mktemp("dict")
     _run([_tool("fpp-to-dict"), "-d", str(out), *files], out)
@@ -67,7 +63,7 @@ def dictionary(generated, model, tmp_path_factory) -> dict:
 
 
 def test_fpp_check_accepts_the_model_and_needs_only_the_marked_stubs(generated, model, tmp_path):
-    files = _fpp_files(generated, fprime.default_deployment(model))
+    files = _fpp_files(generated, model)
     _run([_tool("fpp-check"), *files], tmp_path)
     # Without the stubs the model names undefined framework symbols: the stubs are what it uses.
     proc = subprocess.run([_tool("fpp-check"), *files[1:]], capture_output=True, text=True)

@@ -418,8 +418,8 @@ def _markdown(model: Model, p: _Params, fpp: str, js: str, top: str, deployment:
           "values can be changed in flight, the number of rows only by regenerating.",
           "- FD rows of one status are adjacent and in diagnosis order; a row may read a status "
           "(`FD_CHANNEL` = a status) diagnosed by an earlier row. Booleans are compared as 0.0/1.0.",
-          "- `fprime-prm-write` skips a value that is falsy (0, false, empty); such a parameter "
-          "keeps its FPP default, which here is the same value.",
+          "- `fprime-prm-write dat` writes every parameter of the JSON, zeros and empty values "
+          "included (fprime-gds 4.4; the tests write the `.dat` and decode it back equal).",
           ""]
     for comp in (FD_COMPONENT, FR_COMPONENT):
         L += [f"## `{module}.{comp}`", "", "| parameter | FPP type | default | spec source | meaning |",
