@@ -34,10 +34,12 @@ import numpy as np
 FAULT_AT_S = 3600.0
 
 
-def build(spec, seed: int = 1, burn_mode: str = "impulsive", fsw_period_s: float | None = None):
+def build(spec, seed: int = 1, burn_mode: str = "impulsive", fsw_period_s: float | None = None,
+          link_options=None):
     """The Basilisk simulation: (sim, spacecraft objects, FM modules, state recorders, link, chief).
-    ``fsw_period_s``: the flight-software task's period (default: the spec's FD period)."""
-    from Basilisk.simulation import gravityEffector, spacecraft
+    ``fsw_period_s``: the flight-software task's period (default: the spec's FD period);
+    ``link_options``: the ISL's misbehaviour rates (:class:`LinkOptions`, default a perfect link)."""
+    from Basilisk.simulation import extForceTorque, gravityEffector, spacecraft
     from Basilisk.utilities import SimulationBaseClass, macros, simIncludeGravBody
 
     from visors_logic.adapters.basilisk import VisorsFaultManagement
@@ -74,7 +76,7 @@ def build(spec, seed: int = 1, burn_mode: str = "impulsive", fsw_period_s: float
     mean = np.array([chief.as_array(), nonsingular_from_roe(chief.as_array(), roe0)])
     states = nonsingular_to_state(mean_to_osc(mean))
 
-    link = IslLink(spec.link, ("dsc", "osc"), LinkOptions(), seed=seed, tick_s=spec.fd_period_s)
+    link = IslLink(spec.link, ("dsc", "osc"), link_options or LinkOptions(), seed=seed, tick_s=spec.fd_period_s)
     roles = {"dsc": "passive", "osc": "active"}
     objects, modules = {}, {}
     for k, m in enumerate(("dsc", "osc")):
@@ -88,10 +90,18 @@ def build(spec, seed: int = 1, burn_mode: str = "impulsive", fsw_period_s: float
         fm = VisorsFaultManagement(spec, m, link, MemberConfig(mode="science", role=roles[m], seed=seed + k),
                                    burn_mode=burn_mode, mass_kg=sc.hub.mHub)
         fm.scStateInMsg.subscribeTo(sc.scStateOutMsg)
-        fm.attach_spacecraft(sc)
+        if burn_mode == "impulsive":
+            fm.attach_spacecraft(sc)
+        else:  # finite burns: the module's force command drives an external-force effector
+            ext = extForceTorque.ExtForceTorque()
+            ext.ModelTag = f"{m}_thrust"
+            ext.cmdForceInertialInMsg.subscribeTo(fm.cmdForceOutMsg)
+            sc.addDynamicEffector(ext)
+            sim.AddModelToTask("dynamics", ext)
+            objects[m + "_thrust"] = ext
         sim.AddModelToTask("fsw", fm)
         objects[m], modules[m] = sc, fm
-    recorders = {m: objects[m].scStateOutMsg.recorder(macros.sec2nano(10.0)) for m in objects}
+    recorders = {m: objects[m].scStateOutMsg.recorder(macros.sec2nano(10.0)) for m in ("dsc", "osc")}
     for rec in recorders.values():
         sim.AddModelToTask("dynamics", rec)
     return sim, objects, modules, recorders, link, chief
@@ -125,6 +135,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--fault", default="collision_risk", choices=["collision_risk", "isl_hw_active", "prop_hw_active"])
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--burn-mode", default="impulsive", choices=["impulsive", "finite"])
+    for what in ("drop", "delay", "duplicate", "reorder"):
+        ap.add_argument(f"--link-{what}", type=float, default=0.0, metavar="P",
+                        help=f"probability that the ISL may {what} a message (the spec's link must allow it)")
     a = ap.parse_args(argv)
 
     from Basilisk.utilities import macros
@@ -134,7 +147,10 @@ def main(argv: list[str] | None = None) -> int:
 
     wall0 = time.perf_counter()
     spec = load_spec(a.spec)
-    sim, objects, modules, recorders, link, chief = build(spec, a.seed, a.burn_mode)
+    from visors_logic.adapters.isl import LinkOptions
+    opts = LinkOptions(drop_probability=a.link_drop, delay_probability=a.link_delay,
+                       duplicate_probability=a.link_duplicate, reorder_probability=a.link_reorder)
+    sim, objects, modules, recorders, link, chief = build(spec, a.seed, a.burn_mode, link_options=opts)
     sim.InitializeSimulation()
     end = a.hours * 3600.0
     marks = sorted({FAULT_AT_S, FAULT_AT_S + 600.0, end})
@@ -155,6 +171,8 @@ def main(argv: list[str] | None = None) -> int:
     summary = {
         "spec": spec.name, "hours": a.hours, "fault": a.fault, "fault_at_s": FAULT_AT_S, "seed": a.seed,
         "burn_mode": a.burn_mode, "fd_period_s": spec.fd_period_s,
+        "link": {"drop": a.link_drop, "delay": a.link_delay, "duplicate": a.link_duplicate,
+                 "reorder": a.link_reorder, "capacity": spec.link.capacity},
         "orbit": {"altitude_km": 600.0, "inclination_deg": round(math.degrees(chief.i_rad), 3), "j2": True,
                   "relative_orbit": "science ([CONOPS] Table 3)"},
         "min_separation_m": round(float(sep.min()), 3), "min_rn_separation_m": round(float(rn.min()), 3),
