@@ -28,8 +28,9 @@ def import_file(path: Path, name: str):
     return module
 
 
-def compile_c(sources: Sequence[Path], out: Path, flags: Sequence[str] = (), shared: bool = True) -> Path:
-    cmd = ["gcc", *STRICT, *flags]
+def compile_c(sources: Sequence[Path], out: Path, flags: Sequence[str] = (), shared: bool = True,
+              cc: str = "gcc") -> Path:
+    cmd = [cc, *STRICT, *flags]
     if shared:
         cmd += ["-shared", "-fPIC"]
     cmd += [str(s) for s in sources] + ["-o", str(out)]

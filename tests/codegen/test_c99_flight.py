@@ -63,6 +63,21 @@ def test_strict_warnings_clean_on_gcc_and_clang(compiler, generated, model, viso
     assert {"-Wall", "-Wextra", "-Werror", "-pedantic", "-Wconversion", "-Wshadow"} <= set(STRICT)
 
 
+def test_clang_build_agrees_with_the_runtime(model, visors_spec, generated, tmp_path):
+    """The same C built by clang (the equivalence tests use gcc) decides and fires as the runtime."""
+    from visors_logic.runtime.modes import ModeTable
+
+    from .helpers import compile_c
+
+    _need("clang")
+    lib = CLib(compile_c([generated / c99.relpaths(model)[1]], tmp_path / "libclang.so", ["-O2"], cc="clang"), model)
+    _same(lib, FaultResponder(visors_spec), list(cases.fr_exhaustive_l2(model)) + list(cases.fr_exhaustive_l1(model)))
+    table = ModeTable(visors_spec)
+    for mode, variables, trigger, origin, role, regime, st in cases.mode_cases(model):
+        m, v, t = table.fire(mode, variables, trigger, origin, role, regime, st)
+        assert lib.fire(mode, variables, trigger, origin, role, regime, st) == (m, v, t.id if t else None)
+
+
 def test_no_misra_required_findings(generated, model, tmp_path):
     cppcheck = _need("cppcheck")
     source = generated / c99.relpaths(model)[1]
