@@ -117,3 +117,23 @@ def test_prove_sarif_and_junit_on_the_2022_conops(tmp_path, repo, capsys, sarif_
         assert c.get("classname") and c.get("name") and c.get("time") is not None
         assert c.get("file") and Path(repo / c.get("file")).is_file() and int(c.get("line")) > 0
     assert int(root.get("tests")) == len(cases) and int(root.get("failures")) == int(s.get("failures"))
+
+
+def test_sim_junit_one_suite_per_scenario(tmp_path, repo, capsys, monkeypatch):
+    monkeypatch.chdir(repo)
+    out = tmp_path / "sim.xml"
+    scenario = "scenarios/visors/collision_risk_cam.yaml"
+    code = main(["sim", scenario, "--dynamics", "roe", "--json", "--out", str(tmp_path / "r.json"),
+                 "--junit", str(out)])
+    report = json.loads(capsys.readouterr().out)
+    root = ET.parse(out).getroot()
+    suites = root.findall("testsuite")
+    assert len(suites) == len(report["scenarios"]) == 1
+    checks = report["scenarios"][0]["checks"]
+    cases = suites[0].findall("testcase")
+    assert [c.get("name") for c in cases] == [c["name"] for c in checks]
+    assert int(suites[0].get("failures")) == sum(not c["passed"] for c in checks)
+    assert (code == 0) == (int(root.get("failures")) == 0)
+    assert all(c.get("file") == scenario for c in cases)
+    for attr in ("timestamp", "hostname", "skipped", "tests", "failures", "errors", "time"):
+        assert suites[0].get(attr) is not None

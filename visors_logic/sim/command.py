@@ -32,6 +32,8 @@ def register(sub) -> None:
     p.add_argument("--every-second", action="store_true",
                    help="tick both agents every second instead of stepping on events (the reference)")
     p.add_argument("--json", action="store_true", help="print a JSON report on stdout")
+    p.add_argument("--junit", type=Path, default=None, metavar="FILE",
+                   help="also write JUnit XML: a test suite per scenario, a test case per check")
     p.add_argument("--out", type=Path, default=None, metavar="FILE",
                    help="results JSON (arrays go to FILE with .npz); default sim-results/<name>.json")
     p.add_argument("--check", action="store_true",
@@ -168,4 +170,27 @@ def cmd_sim(args) -> int:
         report.append(summary)
     if args.json:
         print(json.dumps({"passed": ok, "scenarios": report}, indent=2, default=str))
+    if args.junit:
+        _write_junit(args.junit, [(path, r) for (_, path, _, _), r in zip(jobs, report)])
     return outcome(ok)
+
+
+def _write_junit(out: Path, runs: list[tuple[Path, dict]]) -> None:
+    """One <testsuite> per scenario (visors_logic/junit.py), one <testcase> per check, located
+    at the scenario file; a replayed trace is one case."""
+    from ..junit import Case, Suite, to_xml
+
+    suites = []
+    for path, r in runs:
+        name = str(r.get("scenario", path.stem))
+        if r.get("kind") == "replay":
+            why = "\n".join(map(str, r["mismatches"]))
+            cases = [Case("reproduces the proof's trace", name, 0.0, str(path), 0,
+                          None if r["passed"] else ("mismatch", "replay differs", why))]
+        else:
+            share = float(r.get("wall_s", 0.0)) / max(1, len(r["checks"]))
+            cases = [Case(c["name"], name, share, str(path), 0,
+                          None if c["passed"] else ("expectation", c["detail"], c["detail"])) for c in r["checks"]]
+        suites.append(Suite(f"sim {name}", cases, package="sim", properties={"scenario": str(path)}))
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(to_xml(suites), encoding="utf-8")
