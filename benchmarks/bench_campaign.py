@@ -1,0 +1,133 @@
+"""Benchmark: campaign throughput in pair-days per wall second (a pair-day = one 24 h two-agent
+run with the logic in the loop), as a ratio to the plain single-scenario sim of one pair-day in
+the same process and run (so the ratios are immune to machine-load drift between runs).
+
+Measured, all on scenarios/campaigns/visors_pair_day.yaml (24 h nominal science campaign with a
+random FMECA fault, blackouts, bus-exit warnings; ROE plant, event stepping):
+
+* baseline: the same runs as plain single-scenario sims one after another (``load_scenario`` +
+  ``run_scenario`` + expectations: what ``visors-logic sim`` does per scenario), no store;
+* ``visors-logic campaign`` with 1 worker (in process), 2 local worker processes, and a Dask
+  ``LocalCluster`` of 2 worker processes: runs per second and pair-days per second over the
+  runs loop (the SQLite commits included), and the extrapolated wall time of 1,000 pair-days
+  (the issue's target: <= 120 s on this 2-core machine);
+* the store's overhead per run: one committed transaction of a typical record.
+
+Run: .venv/bin/python benchmarks/bench_campaign.py [--runs N] [--json FILE]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sqlite3
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+CAMPAIGN = ROOT / "scenarios" / "campaigns" / "visors_pair_day.yaml"
+DAY = 86400.0
+
+
+def baseline(campaign, runs: int) -> tuple[float, float]:
+    """Wall seconds of the campaign's first ``runs`` runs as plain sims, one after another
+    (scenario file, load, run, evaluate: what ``visors-logic sim`` does), and their pair-days."""
+    from visors_logic.campaign.sampling import run_scenario_dict, scenario_yaml
+    from visors_logic.sim import results as R
+    from visors_logic.sim.engine import run_scenario
+    from visors_logic.sim.scenario import load_scenario
+    from visors_logic.spec.load import load_spec
+
+    spec = load_spec(campaign.spec_dir)
+    wall = days = 0.0
+    with tempfile.TemporaryDirectory() as tmp:
+        for i in range(runs):
+            where = Path(tmp) / f"run{i}.yaml"
+            where.write_text(scenario_yaml(run_scenario_dict(campaign, i), campaign, where), encoding="utf-8")
+            t0 = time.perf_counter()
+            sc = load_scenario(where, spec)
+            result = run_scenario(sc, spec)
+            R.evaluate(result)
+            wall += time.perf_counter() - t0
+            days += sc.duration_s / DAY
+    return wall, days
+
+
+def campaign_run(runs: int, extra: list[str]) -> dict:
+    from visors_logic.cli import main
+
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "out"
+        t0 = time.perf_counter()
+        main(["-q", "campaign", str(CAMPAIGN), "--out", str(out), "--runs", str(runs), *extra])
+        total = time.perf_counter() - t0
+        summary = json.loads((out / "summary.json").read_text())
+    loop = summary["wall_s_this_invocation"]
+    days = summary["simulated_pair_days"]
+    return {"runs": runs, "wall_s_runs": round(loop, 3), "wall_s_command": round(total, 3),
+            "runs_per_s": round(runs / loop, 4), "pair_days_per_s": round(days / loop, 4),
+            "extrapolated_1000_pair_days_s": round(1000 * loop / days, 1), "outcomes": summary["outcomes"]}
+
+
+def store_overhead(n: int = 300) -> float:
+    """Seconds per committed run (a typical record, WAL, one transaction each)."""
+    from visors_logic.campaign.store import Store
+
+    rec = {"index": 0, "outcome": "passed", "flags": [], "params": {f"p{i}": 0.5 for i in range(20)},
+           "final": {"dsc": {"mode": "standby"}, "osc": {"mode": "standby"}}, "min_rn_separation_m": 19.4,
+           "l2_rows_fired": ["l2.row2"], "cams": 0, "delta_v_mm_s": 600.0}
+    with tempfile.TemporaryDirectory() as tmp:
+        store = Store(Path(tmp), "bench", n, resume=False)
+        t0 = time.perf_counter()
+        for i in range(n):
+            store.add({**rec, "index": i})
+        dt = (time.perf_counter() - t0) / n
+        store.close()
+        assert sqlite3.connect(Path(tmp) / "results.sqlite").execute("SELECT COUNT(*) FROM runs").fetchone()[0] == n
+    return dt
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--runs", type=int, default=8, help="pair-days per configuration (default 8)")
+    ap.add_argument("--json", type=Path, default=None, help="also write the figures here")
+    args = ap.parse_args()
+    from visors_logic.campaign.model import load_campaign
+
+    campaign = load_campaign(CAMPAIGN)
+    base_s, base_days = baseline(campaign, args.runs)
+    base_rate = base_days / base_s
+    print(f"baseline: the same {args.runs} runs as plain sims, one after another: {base_s / base_days:.2f} s "
+          f"per pair-day ({base_rate:.3f} pair-days/s)")
+    figures: dict = {"baseline_sim_s_per_pair_day": round(base_s / base_days, 3), "configurations": {}}
+    configs = [("1 worker (in process)", ["--workers", "1"]), ("2 local processes", ["--workers", "2"])]
+    try:
+        import distributed  # noqa: F401
+        configs.append(("Dask LocalCluster, 2 worker processes", ["dask"]))
+    except ImportError:
+        print("distributed is not installed: no Dask figure")
+    for label, extra in configs:
+        if extra == ["dask"]:
+            from distributed import LocalCluster
+            with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                              dashboard_address=None) as cluster:
+                r = campaign_run(args.runs, ["--scheduler", cluster.scheduler_address])
+        else:
+            r = campaign_run(args.runs, extra)
+        r["ratio_to_plain_sim"] = round(r["pair_days_per_s"] / base_rate, 3)
+        figures["configurations"][label] = r
+        print(f"{label}: {r['runs']} pair-days in {r['wall_s_runs']:.1f} s (command {r['wall_s_command']:.1f} s): "
+              f"{r['runs_per_s']:.3f} runs/s, {r['pair_days_per_s']:.3f} pair-days/s = "
+              f"{r['ratio_to_plain_sim']:.2f} x the plain sim; 1,000 pair-days ~ "
+              f"{r['extrapolated_1000_pair_days_s']:.0f} s (target 120 s)")
+    per_run = store_overhead()
+    figures["store_overhead_s_per_run"] = per_run
+    figures["store_overhead_fraction_of_a_pair_day"] = round(per_run / (base_s / base_days), 6)
+    print(f"store: {1e3 * per_run:.2f} ms per committed run "
+          f"({100 * per_run / (base_s / base_days):.3f} % of one pair-day's simulation)")
+    if args.json:
+        args.json.write_text(json.dumps(figures, indent=2), encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()
