@@ -5,7 +5,7 @@ runs every run of the campaign (all cores by default; a Dask cluster with ``--sc
 committing each to ``DIR/results.sqlite`` as it finishes (store.py). ``--resume`` runs only the
 indices the store lacks, so a campaign killed at any point (``kill -9`` included) finishes with
 every run done exactly once. At the end: ``DIR/summary.json``, ``DIR/report.html`` (+ PNGs in
-``DIR/report/``) and ``DIR/runs/<index>.yaml`` for every run that did not pass, each a scenario
+``DIR/report/``) and ``DIR/runs/<index>.yaml`` for every run that did not pass (and the ten worst), each a scenario
 ``visors-logic sim`` replays alone (``--write-runs 3,17`` writes chosen ones on demand).
 Exit 0 when every run passed, 1 when some did not (a finding), 2 for a bad campaign file.
 
@@ -187,8 +187,8 @@ def cmd_campaign(args) -> int:
     summary = stats.summarize(records, runs, campaign)
     summary["wall_s_this_invocation"] = round(wall, 3)
     summary["runs_this_invocation"] = len(todo)
-    for i in summary["failing_runs"]:
-        write_run(campaign, args.out, i)
+    for i in sorted(set(summary["failing_runs"]) | {w["index"] for w in summary["worst_runs"]}):
+        write_run(campaign, args.out, i)  # replayable alone: failing runs and the worst ones
     page = report.write(records, summary, args.out)
     summary["report"] = str(page)
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2, default=float), encoding="utf-8")
