@@ -326,3 +326,45 @@ def test_features_the_tables_cannot_hold_are_refused_with_file_and_line(repo, tm
         block = next(line for line in reversed(lines[:n]) if re.match(r"^\w+:", line))
         assert block.startswith(f"{key}:"), (what, n, block)
     assert re.search(r"monitors\.yaml:\d+:\d+\) is a general 'when' expression", err)
+
+
+def _valid(t: _Editable) -> tuple[bool, bool]:
+    fr_ok = t.lib.lib.visors_fr_tables_valid
+    fd_ok = t.lib.lib.visors_fd_table_valid
+    fr_ok.restype = fd_ok.restype = ctypes.c_bool
+    fr_ok.argtypes = fd_ok.argtypes = [ctypes.c_void_p]
+    return bool(fr_ok(ctypes.addressof(t.fr))), bool(fd_ok(ctypes.addressof(t.fd)))
+
+
+def test_validity_checks_flag_exactly_the_out_of_range_entries(c_lib, model):
+    """<p>_fr_tables_valid / <p>_fd_table_valid accept the spec's tables and in-range edits and
+    reject each out-of-range entry the fallback tests feed (what a component checks before it
+    accepts an uplinked parameter)."""
+    assert _valid(_Editable(c_lib, model)) == (True, True)
+    n_sub, n_sig = len(model.subsystems), len(model.signals)
+    fine = _Editable(c_lib, model)
+    fine.fr.l1_n_rules, fine.fr.l2_n_rows, fine.fd.n_rows = 2, 3, 4      # fewer rows than the capacity
+    fine.fr.order[:] = [3, 1, 2]
+    fine.fr.l2_in[0][1] = 2                                               # IRRELEVANT
+    fine.fd.threshold[0], fine.fd.persistence_s[0] = -5.0, 0.0
+    assert _valid(fine) == (True, True)
+    fr_edits = [lambda t: setattr(t.fr, "gate", 2), lambda t: setattr(t.fr, "l3_status", 200),
+                lambda t: setattr(t.fr, "l3_if_active", 4), lambda t: setattr(t.fr, "l3_if_passive", 4),
+                lambda t: setattr(t.fr, "l1_n_rules", 255), lambda t: setattr(t.fr, "l2_n_rows", 255),
+                lambda t: t.fr.order.__setitem__(1, 9), lambda t: t.fr.order.__setitem__(1, t.fr.order[0]),
+                lambda t: t.fr.l1_status.__setitem__(1, 250), lambda t: t.fr.l1_subsystem.__setitem__(2, n_sub),
+                lambda t: t.fr.l1_action.__setitem__(3, 0), lambda t: t.fr.l2_if_active.__setitem__(0, 3),
+                lambda t: t.fr.l2_if_passive.__setitem__(9, 255), lambda t: t.fr.l2_mode.__setitem__(3, 250),
+                lambda t: t.fr.l2_in[6].__setitem__(9, 3)]
+    fd_edits = [lambda t: setattr(t.fd, "n_rows", 255), lambda t: t.fd.signal.__setitem__(0, n_sig),
+                lambda t: t.fd.compare.__setitem__(1, 6), lambda t: t.fd.combine.__setitem__(2, 2),
+                lambda t: t.fd.status.__setitem__(3, 99), lambda t: t.fd.threshold.__setitem__(4, float("nan")),
+                lambda t: t.fd.persistence_s.__setitem__(5, -1.0)]
+    for k, edit in enumerate(fr_edits):
+        t = _Editable(c_lib, model)
+        edit(t)
+        assert _valid(t) == (False, True), k
+    for k, edit in enumerate(fd_edits):
+        t = _Editable(c_lib, model)
+        edit(t)
+        assert _valid(t) == (True, False), k

@@ -426,6 +426,12 @@ class _Writer:
            f" * L2 row: only when {P}RECV_SWITCH_SELF_PROMOTE, for a passive member whose accept_when holds. */",
            f"bool {p}recv_switch_promotes(uint8_t role_response, uint8_t mode, uint8_t role, uint8_t regime,",
            f"    const int32_t vars[{P}N_VARS], const bool statuses[{P}N_STATUSES]);", "",
+           "/* Whether every entry of the tables is in range (what a component checks before it accepts",
+           " * new parameter values; the functions above never read out of bounds either way, see the",
+           " * fallbacks at the top of this header). The FR level order must name L1, L2 and L3 once each;",
+           " * FD persistences must be >= 0 and thresholds not NaN. */",
+           f"bool {p}fr_tables_valid(const {p}fr_tables_t *t);",
+           f"bool {p}fd_table_valid(const {p}fd_table_t *t);", "",
            "/* FD: forget persistence history and report the healthy diagnosis as the last one. */",
            f"void {p}fd_reset({p}fd_state_t *state);", "",
            "/* One FD cycle. values[0..N_CHANNELS) hold the telemetry (booleans 0/1); FD writes each",
@@ -533,6 +539,40 @@ class _Writer:
         if len(set_var) > 255:
             raise CodegenError("c", [f"{len(set_var)} mode-variable assignments: indexed with uint8_t"])
         return out
+
+    def validity(self) -> list[str]:
+        """``<p>_fr_tables_valid`` / ``<p>_fd_table_valid``: every entry in range."""
+        p, P = self.p, self.P
+        return [
+            "/* ---------------------------------------------------------------- parameter validity */", "",
+            f"bool {p}fr_tables_valid(const {p}fr_tables_t *t)", "{",
+            f"    bool ok = (t->gate < {P}N_GATES) && (t->l3_status < {P}N_STATUSES)",
+            f"        && (t->l3_if_active < {P}N_MODE_RESPONSES) && (t->l3_if_passive < {P}N_MODE_RESPONSES)",
+            f"        && (t->l1_n_rules <= {P}L1_N_RULES) && (t->l2_n_rows <= {P}L2_N_ROWS)",
+            "        && (t->order[0] != t->order[1]) && (t->order[0] != t->order[2]) && (t->order[1] != t->order[2]);",
+            "    uint32_t k;", "    uint32_t i;",
+            "    for (k = 0u; ok && (k < 3u); ++k) {",
+            f"        ok = (t->order[k] >= (uint8_t){P}LEVEL_L1) && (t->order[k] <= (uint8_t){P}LEVEL_L3);", "    }",
+            "    for (k = 0u; ok && (k < t->l1_n_rules); ++k) {",
+            f"        ok = (t->l1_status[k] < {P}N_STATUSES) && (t->l1_subsystem[k] < {P}N_SUBSYSTEMS)",
+            f"            && ((t->l1_action[k] == (uint8_t){P}ACTION_TURN_OFF)"
+            f" || (t->l1_action[k] == (uint8_t){P}ACTION_POWER_CYCLE));",
+            "    }",
+            "    for (k = 0u; ok && (k < t->l2_n_rows); ++k) {",
+            f"        ok = (t->l2_if_active[k] < {P}N_ROLE_RESPONSES) && (t->l2_if_passive[k] < {P}N_ROLE_RESPONSES)",
+            f"            && (t->l2_mode[k] < {P}N_MODE_RESPONSES);",
+            f"        for (i = 0u; ok && (i < {P}L2_N_INPUTS); ++i) {{",
+            f"            ok = (t->l2_in[i][k] < {P}N_L2_CELLS);", "        }", "    }",
+            "    return ok;", "}", "",
+            f"bool {p}fd_table_valid(const {p}fd_table_t *t)", "{",
+            f"    bool ok = (t->n_rows <= {P}FD_MAX_ROWS);",
+            "    uint32_t r;",
+            "    for (r = 0u; ok && (r < t->n_rows); ++r) {",
+            f"        ok = (t->signal[r] < {P}N_SIGNALS) && (t->combine[r] < {P}N_COMBINES)",
+            f"            && (t->compare[r] < {P}N_CMPS) && (t->status[r] < {P}N_STATUSES)",
+            "            && (t->persistence_s[r] >= 0.0) && (t->threshold[r] == t->threshold[r]); /* not NaN */",
+            "    }",
+            "    return ok;", "}", ""]
 
     def var_value(self, var: str, value) -> str:
         t = self.var_type[var]
@@ -682,6 +722,7 @@ class _Writer:
            "                                                    : (out->priority >= episode_priority);",
            "        if (!passes) {", f"            out->level = {P}LEVEL_NONE;", "            out->gated = true;",
            "        }", "    }", "}", ""])
+        w(self.validity())
         # guards
         L.append("/* ---------------------------------------------------------------- mission modes */")
         L.append("")

@@ -523,6 +523,45 @@ void visors_fr_decide(const visors_fr_tables_t *t, const bool statuses[VISORS_N_
     }
 }
 
+/* ---------------------------------------------------------------- parameter validity */
+
+bool visors_fr_tables_valid(const visors_fr_tables_t *t)
+{
+    bool ok = (t->gate < VISORS_N_GATES) && (t->l3_status < VISORS_N_STATUSES)
+        && (t->l3_if_active < VISORS_N_MODE_RESPONSES) && (t->l3_if_passive < VISORS_N_MODE_RESPONSES)
+        && (t->l1_n_rules <= VISORS_L1_N_RULES) && (t->l2_n_rows <= VISORS_L2_N_ROWS)
+        && (t->order[0] != t->order[1]) && (t->order[0] != t->order[2]) && (t->order[1] != t->order[2]);
+    uint32_t k;
+    uint32_t i;
+    for (k = 0u; ok && (k < 3u); ++k) {
+        ok = (t->order[k] >= (uint8_t)VISORS_LEVEL_L1) && (t->order[k] <= (uint8_t)VISORS_LEVEL_L3);
+    }
+    for (k = 0u; ok && (k < t->l1_n_rules); ++k) {
+        ok = (t->l1_status[k] < VISORS_N_STATUSES) && (t->l1_subsystem[k] < VISORS_N_SUBSYSTEMS)
+            && ((t->l1_action[k] == (uint8_t)VISORS_ACTION_TURN_OFF) || (t->l1_action[k] == (uint8_t)VISORS_ACTION_POWER_CYCLE));
+    }
+    for (k = 0u; ok && (k < t->l2_n_rows); ++k) {
+        ok = (t->l2_if_active[k] < VISORS_N_ROLE_RESPONSES) && (t->l2_if_passive[k] < VISORS_N_ROLE_RESPONSES)
+            && (t->l2_mode[k] < VISORS_N_MODE_RESPONSES);
+        for (i = 0u; ok && (i < VISORS_L2_N_INPUTS); ++i) {
+            ok = (t->l2_in[i][k] < VISORS_N_L2_CELLS);
+        }
+    }
+    return ok;
+}
+
+bool visors_fd_table_valid(const visors_fd_table_t *t)
+{
+    bool ok = (t->n_rows <= VISORS_FD_MAX_ROWS);
+    uint32_t r;
+    for (r = 0u; ok && (r < t->n_rows); ++r) {
+        ok = (t->signal[r] < VISORS_N_SIGNALS) && (t->combine[r] < VISORS_N_COMBINES)
+            && (t->compare[r] < VISORS_N_CMPS) && (t->status[r] < VISORS_N_STATUSES)
+            && (t->persistence_s[r] >= 0.0) && (t->threshold[r] == t->threshold[r]); /* not NaN */
+    }
+    return ok;
+}
+
 /* ---------------------------------------------------------------- mission modes */
 
 static bool visors_guard(uint8_t id, uint8_t mode, uint8_t role, uint8_t regime, const int32_t *vars,

@@ -419,6 +419,13 @@ bool visors_role_switch_accepted(int64_t message_epoch, int64_t epoch, uint8_t m
 bool visors_recv_switch_promotes(uint8_t role_response, uint8_t mode, uint8_t role, uint8_t regime,
     const int32_t vars[VISORS_N_VARS], const bool statuses[VISORS_N_STATUSES]);
 
+/* Whether every entry of the tables is in range (what a component checks before it accepts
+ * new parameter values; the functions above never read out of bounds either way, see the
+ * fallbacks at the top of this header). The FR level order must name L1, L2 and L3 once each;
+ * FD persistences must be >= 0 and thresholds not NaN. */
+bool visors_fr_tables_valid(const visors_fr_tables_t *t);
+bool visors_fd_table_valid(const visors_fd_table_t *t);
+
 /* FD: forget persistence history and report the healthy diagnosis as the last one. */
 void visors_fd_reset(visors_fd_state_t *state);
 
