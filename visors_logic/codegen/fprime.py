@@ -257,8 +257,6 @@ def generate(model: Model, deployment: str | None = None) -> dict[str, str]:
     bad_name = deployment_problem(deployment)
     if bad_name:
         problems.append(bad_name)
-    elif deployment == camel(model.name):
-        problems.append(f"F´ deployment name {deployment!r} is the module of the components; pick another name")
     fr = model.fr
     for what, value, lo, hi, fpp_type in (
             ("l3.priority", fr.l3.priority, -2 ** 31, 2 ** 31 - 1, "I32"),
