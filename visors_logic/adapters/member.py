@@ -18,7 +18,8 @@ Only a member whose agent says :meth:`Runtime.maneuvering` plans and burns; a bu
 to the caller as an ECI delta-v (the caller applies it, impulsively or as a finite burn).
 Faults are injected as telemetry overrides (:attr:`MemberLogic.telemetry_overrides`, channel ->
 value, e.g. ``{"prop_temperature_c": 60.0}``) and as hardware flags (:attr:`radio_ok`,
-:attr:`propulsion_ok`).
+:attr:`propulsion_ok`); ground commands through :attr:`ground` and bus exits through :attr:`bus`
+(consumed at the next tick).
 """
 from __future__ import annotations
 
@@ -126,6 +127,9 @@ class MemberLogic:
         self.radio_ok = True
         self.propulsion_ok = True
         self.ground: list[GroundCommand] = []
+        #: bus exits for the next ticks, one per tick: (bus event or None, warning), e.g.
+        #: (None, True) then ("bus_fault", False) for a bus exit announced ~5 min ahead ([FM])
+        self.bus: list[tuple[str | None, bool]] = []
         self.events: list[str] = []            # GNC events for the next tick
         self.history: deque[tuple[float, np.ndarray]] = deque(maxlen=64)
         self.remote: GnssPacket | None = None
@@ -157,7 +161,9 @@ class MemberLogic:
 
     @property
     def radio_working(self) -> bool:
-        return self.radio_ok and self._on("isl") and self.agent.state.app_running
+        """The XLINK radio can send and receive: not failed, not turned off by L1. (A dying app's
+        shutdown notice still goes out on it; the GNSS packets stop with the app.)"""
+        return self.radio_ok and self._on("isl")
 
     @property
     def propulsion_working(self) -> bool:
@@ -210,11 +216,12 @@ class MemberLogic:
         # navigation: one relative measurement a minute while the remote's GNSS data arrive
         if t >= self.next_meas and not nav_fault:
             got = self._models(own, t)
-            if got is not None:
+            if got is not None and self.remote is not None:
                 model, roe = got
+                t_meas = self.remote.t  # the remote's GNSS time; the own state is taken at it too
                 if self.nav is None:
-                    self.nav = G.Navigation(G.NavConfig(), model.chief.a_m, self.rng, roe, model, t0=t)
-                self.nav.update(self.remote.t if self.remote else t, roe, model)
+                    self.nav = G.Navigation(G.NavConfig(), model.chief.a_m, self.rng, roe, model, t0=t_meas)
+                self.nav.update(t_meas, roe, model)
                 self.next_meas = t + self.nav.c.meas_period_s
         if self.nav is not None and self.agent.state.app_running and self.risk.due(t, self.nav.sigma):
             x = self.nav.estimate(t)
@@ -222,7 +229,8 @@ class MemberLogic:
         # the agent
         events, self.events = self.events, []
         ground, self.ground = self.ground, []
-        out = self.agent.tick(t, self._telemetry(t), inbox, events, ground)
+        bus_event, warning = self.bus.pop(0) if self.bus else (None, False)
+        out = self.agent.tick(t, self._telemetry(t), inbox, events, ground, bus_event, warning)
         for line in out.log:
             self.log.append((t, line))
         st = self.agent.state
@@ -232,7 +240,8 @@ class MemberLogic:
             self.timeline.append(TimelineEntry(t, *key))
         # ISL out: the agent's messages and the own GNSS state
         payloads: list[Any] = list(out.messages)
-        payloads.append(GnssPacket(self.id, t, tuple(float(v) for v in own)))
+        if st.app_running:
+            payloads.append(GnssPacket(self.id, t, tuple(float(v) for v in own)))
         dv_eci = None
         if self.rt.maneuvering(st) and self.nav is not None:
             dv_eci = self._guide(t, own, payloads)
