@@ -70,17 +70,37 @@ def test_check_sarif_valid_spec_and_broken_spec(tmp_path, repo, capsys, sarif_sc
     assert hit and hit[0]["region"]["startLine"] == line
 
 
+def test_prove_command_line_formats(tmp_path, repo, sarif_schema, monkeypatch):
+    monkeypatch.chdir(repo)
+    sarif, junit = tmp_path / "p.sarif", tmp_path / "p.xml"
+    assert main(["prove", "spec/visors", "--only", "l2", "--format", "sarif", "--out", str(sarif)]) == 0
+    assert main(["prove", "spec/visors", "--only", "l2", "--format", "junit", "--out", str(junit)]) == 0
+    log = json.loads(sarif.read_text())
+    _validate(log, sarif_schema)
+    assert {r["kind"] for r in log["runs"][0]["results"]} == {"pass"}
+    cases = ET.parse(junit).getroot().findall("testsuite/testcase")
+    assert len(cases) == len(log["runs"][0]["results"]) == 4
+    assert all(c.get("file") == "spec/visors/fault_response.yaml" for c in cases)  # the L2 table
+
+
 @pytest.mark.slow
 def test_prove_sarif_and_junit_on_the_2022_conops(tmp_path, repo, capsys, sarif_schema, monkeypatch):
     monkeypatch.chdir(repo)
     only = ["l2.complete", "regimes.offnominal_roles"]
     expected = yaml.safe_load((repo / "verification" / "expected.yaml").read_text())["specs"]["spec/visors_conops2022"]
     want = {n: ("violated" if n in expected.get("violated", []) else expected["default"]) for n in only}
-    sarif, junit = tmp_path / "p.sarif", tmp_path / "p.xml"
-    args = ["prove", "spec/visors_conops2022", "--only", *only, "--no-assumption-checks"]
-    assert main([*args, "--format", "sarif", "--out", str(sarif)]) == 1
-    assert main([*args, "--format", "junit", "--out", str(junit)]) == 1
-    log = json.loads(sarif.read_text())
+    # one proof run, both writers (the command line's --format sarif|junit call the same two)
+    from visors_logic.sarif import from_prove
+    from visors_logic.spec.load import load_spec
+    from visors_logic.verify.properties import catalogue
+    from visors_logic.verify.prove import Options, prove
+    from visors_logic.verify.report import to_junit
+
+    spec = load_spec("spec/visors_conops2022")
+    results = prove(spec, only, Options(assumption_checks=False))
+    log = json.loads(json.dumps(from_prove(spec, results, catalogue(spec))))
+    junit = tmp_path / "p.xml"
+    junit.write_text(to_junit(spec.name, results, spec, catalogue(spec)))
     _validate(log, sarif_schema)
     run = log["runs"][0]
     by = {r["ruleId"]: r for r in run["results"]}
