@@ -30,6 +30,7 @@ A spec feature the tables cannot hold (a general monitor ``when:``, ``auto_switc
 """
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Callable, Sequence
 
 from ..spec import expr as E
@@ -66,13 +67,13 @@ def relpaths(model: Model) -> tuple[str, str]:
 FALLBACKS = (
     "A table count above the compiled capacity (l1_n_rules, l2_n_rows, n_rows) is clamped to it.",
     "FR scalars out of range (order entries, gate, l3_status, l3_if_active, l3_if_passive) fall "
-    "back to the spec's value in <p>_fr_default_tables.",
+    "back to the spec's value in <p>fr_default_tables.",
     "An L1 rule whose status, subsystem or action is out of range never applies.",
     "An L2 cell other than 0 (not working) and 1 (working) is irrelevant ('-'); an L2 role or "
     "mode response out of range reads as no_switch / no_mode_switch.",
     "An FD row whose signal or comparison is out of range never holds; one whose status is out "
-    "of range never holds and diagnoses nothing (the rows of its monitor on either side of it "
-    "then diagnose as two monitors, the later one last); a combination other than AND is OR.",
+    "of range never holds and diagnoses nothing (its monitor's rows after it then diagnose the "
+    "status again, overriding the rows before it); a combination other than AND is OR.",
 )
 
 
@@ -342,8 +343,10 @@ class _Writer:
            f"#define {P}N_BUS_TRANSITIONS {len(spec.bus.transitions)}u",
            f"#define {P}NO_TRANSITION (-1)",
            "",
-           "/* Parameter entries out of range (an uplinked table is never trusted): */",
-           *[f"/*  - {line.replace('<p>', p)} */" for line in FALLBACKS],
+           "/* Parameter entries out of range (an uplinked table is never trusted):",
+           *[f" * {'-' if k == 0 else ' '} {part}" for line in FALLBACKS
+             for k, part in enumerate(textwrap.wrap(line.replace("<p>", p), 92))],
+           " */",
            ""])
         w(["/* The result of one FR call (fields as visors_logic.Decision). */",
            "typedef struct {",

@@ -274,12 +274,17 @@ enum {
 #define VISORS_N_BUS_TRANSITIONS 7u
 #define VISORS_NO_TRANSITION (-1)
 
-/* Parameter entries out of range (an uplinked table is never trusted): */
-/*  - A table count above the compiled capacity (l1_n_rules, l2_n_rows, n_rows) is clamped to it. */
-/*  - FR scalars out of range (order entries, gate, l3_status, l3_if_active, l3_if_passive) fall back to the spec's value in visors__fr_default_tables. */
-/*  - An L1 rule whose status, subsystem or action is out of range never applies. */
-/*  - An L2 cell other than 0 (not working) and 1 (working) is irrelevant ('-'); an L2 role or mode response out of range reads as no_switch / no_mode_switch. */
-/*  - An FD row whose signal or comparison is out of range never holds; one whose status is out of range never holds and diagnoses nothing (the rows of its monitor on either side of it then diagnose as two monitors, the later one last); a combination other than AND is OR. */
+/* Parameter entries out of range (an uplinked table is never trusted):
+ * - A table count above the compiled capacity (l1_n_rules, l2_n_rows, n_rows) is clamped to it.
+ * - FR scalars out of range (order entries, gate, l3_status, l3_if_active, l3_if_passive) fall
+ *   back to the spec's value in visors_fr_default_tables.
+ * - An L1 rule whose status, subsystem or action is out of range never applies.
+ * - An L2 cell other than 0 (not working) and 1 (working) is irrelevant ('-'); an L2 role or
+ *   mode response out of range reads as no_switch / no_mode_switch.
+ * - An FD row whose signal or comparison is out of range never holds; one whose status is out of
+ *   range never holds and diagnoses nothing (its monitor's rows after it then diagnose the
+ *   status again, overriding the rows before it); a combination other than AND is OR.
+ */
 
 /* The result of one FR call (fields as visors_logic.Decision). */
 typedef struct {
