@@ -1,0 +1,307 @@
+"""The N-spacecraft closed loop of seed 002: truth, AFF, per-member EIF, centre, controller.
+
+[AFF] Sections II-III: a propagator (here :class:`visors_logic.fleet.crtbp.Propagator`, Eq. 1,
+or the free-body dynamics of the paper's 2D study, Section III.C) moves the N bodies under
+thrust, constant biases and white noise; every ``aff_period_s`` each member takes its AFF
+measurement(s) (Eqs. 6-7), runs its extended information filter (Eqs. 8-12) with the
+broadcast thrust of every member, computes its local virtual centre (Eqs. 13-20), and fires
+its thrust-limited controller when its local error leaves the ellipsoid
+(:mod:`.control`). Architectures (Section III.C, Fig. 7):
+
+* ``switched``: one AFF sensor, the periodic schedule of :mod:`.schedule` (optimised per member
+  on the reference geometry, or ``round_robin``);
+* ``fixed``: ``sensors`` = n > 1 concurrent sensors, member i sensing i+1..i+n (mod N), so each
+  member is sensed by exactly n others;
+* ``leader_follower``: member ``leader`` never maneuvers (q = infinity); every follower senses
+  the leader only and uses it alone as its centre.
+
+``weighting``: ``identity`` (W_i = I, "unweighted") or ``information`` (W_i = Y_i, "weighted",
+Q_i of Eq. 19 with ``q``). Faults (item 5 of issue 12): ``no_correction`` (the member stops
+maneuvering and broadcasts no maneuver, still transmitting its AFF signal) and
+``stuck_thrusters`` (it still plans and broadcasts maneuvers that do not happen).
+
+The simulation is deterministic for a seed; every number is in SI units.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import aff, relative
+from .centre import local_centres
+from .control import EllipsoidController
+from .crtbp import DEFAULT_ORDER, Lissajous, Propagator
+from .filter import FilterBank
+from .monitor import CorrectionMonitor, MonitorConfig
+from .schedule import Problem, optimise
+
+
+@dataclass
+class Fault:
+    member: int
+    at_s: float
+    kind: str = "no_correction"  # | stuck_thrusters
+
+
+@dataclass
+class FleetConfig:
+    n: int = 8
+    dim: int = 2
+    dynamics: str = "free"  # | crtbp (dim 3)
+    duration_s: float = 3600.0
+    tick_s: float = 1.0
+    aff_period_s: float = 4.0
+    mass_kg: float = 50.0
+    thrust_n: float = 1e-3
+    bias_range_n: tuple[float, float] = (20e-6, 25e-6)
+    noise_n: float = 1e-6
+    e_max_m: float = 1.0
+    architecture: str = "switched"  # | fixed | leader_follower
+    sensors: int = 1
+    weighting: str = "identity"  # | information
+    q: float = 1.0
+    leader: int = 0
+    schedule: str = "optimal"  # | round_robin
+    schedule_period: int = 0  # 0: N - 1
+    schedule_dwell: int = 1
+    filter_correlated: bool = False  # the common-w_i coupling in Q (False: the paper's block-diagonal Eq. 4)
+    filter_noise_n: float = 20e-6  # design process noise: mean NIS = dim with the 20-25 uN biases (measured 1.92 in 2D)
+    range_sigma_m: float = aff.RANGE_SIGMA_M
+    angle_sigma_arcsec: float = 1.0
+    noiseless: bool = False  # perfect measurements (the filter still needs a small R)
+    init_pos_sigma_m: float = 0.1
+    init_vel_sigma_m_s: float = 1e-4
+    est_pos_sigma_m: float = 0.05
+    est_vel_sigma_m_s: float = 1e-4
+    formation: np.ndarray | None = None  # (N, dim) reference positions in the centre frame
+    formation_radius_m: float = 100.0
+    lissajous_m: tuple[float, float] = (1.0e8, 1.0e8)
+    crtbp_order: int = DEFAULT_ORDER
+    faults: list[Fault] = field(default_factory=list)
+    monitor: MonitorConfig = field(default_factory=MonitorConfig)
+    seed: int = 1
+    name: str = "fleet"
+
+
+def layout(n: int, dim: int, radius_m: float, seed: int = 0, min_sep_frac: float = 0.25) -> np.ndarray:
+    """A pseudo-random sparse aperture (Fig. 1 right of [AFF]): n points in a disc/ball of
+    ``radius_m``, at least ``min_sep_frac`` * radius apart (the paper's advice: no two
+    reference states too close relative to the fleet), centred on their mean."""
+    rng = np.random.default_rng(seed)
+    pts: list[np.ndarray] = []
+    sep = min_sep_frac * radius_m
+    while len(pts) < n:
+        p = rng.uniform(-radius_m, radius_m, size=dim)
+        if np.linalg.norm(p) <= radius_m and all(np.linalg.norm(p - q) >= sep for q in pts):
+            pts.append(p)
+        sep *= 0.999  # never stuck for large n
+    out = np.array(pts)
+    return out - out.mean(axis=0)
+
+
+@dataclass
+class FleetResult:
+    config: FleetConfig
+    t: np.ndarray  # epoch times (s)
+    formation_err: np.ndarray  # (epochs, N) true |x_j - r_j - c| (c: true centralised centre)
+    est_err: np.ndarray  # (epochs, N) RMS position estimation error of member i's filter
+    centre_spread: np.ndarray  # (epochs,) max distance between members' local centres (inertial)
+    cost: np.ndarray  # (epochs, N) member i's centre cost (Eq. 13)
+    fuel_m_s: np.ndarray  # (N,) delta-v spent (sum over axes of |u| dt)
+    firings: np.ndarray  # (N,)
+    monitor: CorrectionMonitor
+    schedules: list[list[int]]
+    filter_updates: int
+    wall_s: float
+    truth_wall_s: float
+
+    def rms_formation_error(self, settle_s: float = 0.0) -> float:
+        keep = self.t >= settle_s
+        return float(np.sqrt(np.mean(self.formation_err[keep] ** 2)))
+
+    def summary(self) -> dict:
+        c = self.config
+        faulty = {f.member for f in c.faults}
+        healthy = np.array([m not in faulty for m in range(c.n)])
+        return {
+            "name": c.name, "n": c.n, "dim": c.dim, "dynamics": c.dynamics,
+            "architecture": c.architecture, "weighting": c.weighting, "sensors": c.sensors,
+            "duration_s": c.duration_s, "wall_s": round(self.wall_s, 3),
+            "rms_formation_error_m": self.rms_formation_error(),
+            "max_formation_error_m": float(self.formation_err.max()),
+            "rms_estimation_error_m": float(np.sqrt(np.mean(self.est_err ** 2))),
+            "max_centre_spread_m": float(self.centre_spread.max()),
+            "mean_fuel_m_s": float(self.fuel_m_s.mean()),
+            "fuel_m_s": [float(x) for x in self.fuel_m_s],
+            "firings": [int(x) for x in self.firings],
+            "faults": [{"member": f.member, "at_s": f.at_s, "kind": f.kind,
+                        "first_alarm_s": self.monitor.first_alarm(f.member, healthy)} for f in c.faults],
+            "false_alarms": int(sum(1 for j in range(c.n) if healthy[j]
+                                    and not math.isnan(self.monitor.first_alarm(j, healthy)))),
+            "formation_break_s": _nanmin(self.monitor.break_first[healthy]),
+            "filter_updates": self.filter_updates,
+        }
+
+
+def _nanmin(x: np.ndarray) -> float:
+    x = x[~np.isnan(x)]
+    return float(x.min()) if len(x) else float("nan")
+
+
+def _schedules(cfg: FleetConfig, refs: np.ndarray, a: np.ndarray, q: np.ndarray, r: np.ndarray) -> list[list[int]]:
+    n, dim = cfg.n, cfg.dim
+    out: list[list[int]] = []
+    for i in range(n):
+        others = [j for j in range(n) if j != i]
+        if cfg.architecture == "leader_follower":
+            out.append([others.index(cfg.leader)] if i != cfg.leader else list(range(n - 1)))
+            continue
+        if cfg.architecture == "fixed":
+            out.append([others.index((i + k) % n) for k in range(1, cfg.sensors + 1)])
+            continue
+        period = cfg.schedule_period or (n - 1)
+        if cfg.schedule == "round_robin":
+            out.append([(k // cfg.schedule_dwell) % (n - 1) for k in range(period)])
+            continue
+        rel = refs[others, :dim] - refs[i, :dim]
+        prob = Problem.from_geometry(rel, a, q, r, cfg.weighting, cfg.q)
+        out.append(optimise(prob, period, cfg.schedule_dwell, restarts=0, seed=cfg.seed + i).sequence)
+    return out
+
+
+def run(cfg: FleetConfig, progress=None) -> FleetResult:
+    """Simulate ``cfg``; ``progress(fraction)`` is called now and then."""
+    wall0 = time.perf_counter()
+    n, dim = cfg.n, cfg.dim
+    s = 2 * dim
+    if cfg.dynamics == "crtbp" and dim != 3:
+        raise ValueError("the CRTBP truth is three-dimensional (dim: 3)")
+    rng = np.random.default_rng(cfg.seed)
+    refs_p = cfg.formation if cfg.formation is not None else layout(n, dim, cfg.formation_radius_m, cfg.seed)
+    refs = np.hstack([refs_p, np.zeros((n, dim))])  # reference states r_jc (velocity zero)
+    dist = relative.Disturbances.draw(n, dim, rng, cfg.bias_range_n, cfg.noise_n, cfg.mass_kg)
+    accel_max = cfg.thrust_n / cfg.mass_kg
+    # truth
+    pos = refs_p + rng.normal(0, cfg.init_pos_sigma_m, size=(n, dim))
+    vel = rng.normal(0, cfg.init_vel_sigma_m_s, size=(n, dim))
+    prop = None
+    origin_r = np.zeros(3)
+    if cfg.dynamics == "crtbp":
+        prop = Propagator(cfg.crtbp_order)
+        origin_r, origin_v = Lissajous(*cfg.lissajous_m).state(0.0)
+        pos = pos + origin_r
+        vel = vel + origin_v
+    # filters
+    n_remote = n - 1
+    a_f, _ = relative.stacked(n_remote, dim, cfg.aff_period_s)
+    q_f = relative.process_cov(n_remote, dim, cfg.aff_period_s, cfg.tick_s, cfg.filter_noise_n / cfg.mass_kg,
+                               cfg.filter_correlated)
+    angle = cfg.angle_sigma_arcsec * aff.ARCSEC
+    r_meas = np.zeros((dim, dim)) if cfg.noiseless else aff.noise_cov(dim, cfg.range_sigma_m, angle)
+    r_filt = aff.noise_cov(dim, 1e-6, 1e-3 * aff.ARCSEC) if cfg.noiseless else r_meas
+    p0 = np.kron(np.eye(n_remote), np.diag([cfg.est_pos_sigma_m**2] * dim + [cfg.est_vel_sigma_m_s**2] * dim))
+    truth_state = np.hstack([pos, vel])
+    others_of = [np.array([j for j in range(n) if j != i]) for i in range(n)]
+    others = np.array(others_of)  # (N, N-1)
+    x0 = np.stack([relative.relative_stack(truth_state, i) for i in range(n)])
+    x0 = x0 + rng.multivariate_normal(np.zeros(x0.shape[1]), p0, size=n)
+    bank = FilterBank(a_f, q_f, r_filt, dim, x0, p0)
+    schedules = _schedules(cfg, refs, a_f, q_f, r_filt)
+    q_of = np.full(n, float(cfg.q))
+    mask: np.ndarray | None = None
+    if cfg.architecture == "leader_follower":
+        q_of[:] = 0.0
+        q_of[cfg.leader] = math.inf
+        mask = others == cfg.leader
+    r_local = refs
+    r_remote = refs[others]  # (N, N-1, s)
+    rows = np.arange(n)
+    sched = [np.asarray(sq) for sq in schedules]
+    ctrl = EllipsoidController(n, dim, accel_max, np.full(dim, cfg.e_max_m))
+    mon = CorrectionMonitor(n, dim, np.full(dim, cfg.e_max_m), cfg.monitor)
+    faults = sorted(cfg.faults, key=lambda f: f.at_s)
+    stuck = np.zeros(n, dtype=bool)
+    ticks_per_aff = max(1, round(cfg.aff_period_s / cfg.tick_s))
+    total_ticks = int(round(cfg.duration_s / cfg.tick_s))
+    hist = np.zeros((ticks_per_aff, n, dim))
+    fuel = np.zeros(n)
+    rec_t, rec_err, rec_est, rec_spread, rec_cost = [], [], [], [], []
+    updates = 0
+    truth_wall = 0.0
+    epoch = 0
+    for k in range(total_ticks):
+        t = k * cfg.tick_s
+        while faults and faults[0].at_s <= t:
+            f = faults.pop(0)
+            if f.kind == "no_correction":
+                ctrl.enabled[f.member] = False
+                ctrl.end[f.member] = -np.inf
+                ctrl.sign[f.member] = 0.0
+            else:
+                stuck[f.member] = True
+        cmd = ctrl.accel(t, cfg.tick_s)
+        cmd[~ctrl.enabled] = 0.0
+        applied = cmd.copy()
+        applied[stuck] = 0.0
+        fuel += np.abs(applied).sum(axis=1) * cfg.tick_s
+        extra = applied + dist.accel(rng)
+        tw = time.perf_counter()
+        if prop is None:
+            pos = pos + vel * cfg.tick_s + 0.5 * extra * cfg.tick_s**2
+            vel = vel + extra * cfg.tick_s
+        else:
+            pos, vel = prop.step(pos, vel, cfg.tick_s, extra)
+        truth_wall += time.perf_counter() - tw
+        hist[k % ticks_per_aff] = cmd
+        if (k + 1) % ticks_per_aff:
+            continue
+        # ---- an AFF epoch: every member measures, filters, computes its centre, decides
+        te = (k + 1) * cfg.tick_s
+        mon.maneuvers(te, np.abs(hist).sum(axis=(0, 2)) > 0)
+        eff = relative.control_effect(hist, dim, cfg.tick_s)  # (N, s), linear in u: u_ji = u_j - u_i
+        bank.predict((eff[others] - eff[:, None, :]).reshape(n, -1))
+        n_sensors = cfg.sensors if cfg.architecture == "fixed" else 1
+        nis_k = np.full((n, n_sensors), np.nan)
+        targets_k = np.zeros((n, n_sensors), dtype=int)
+        for k_s in range(n_sensors):
+            if cfg.architecture == "fixed":
+                slots = np.array([sq[k_s] for sq in sched])
+            else:
+                slots = np.array([sq[epoch % len(sq)] for sq in sched])
+            targets = others[rows, slots]
+            p_rel = pos[targets] - pos
+            z = aff.h_batch(p_rel)
+            if not cfg.noiseless:
+                z = z + rng.normal(size=z.shape) * np.sqrt(np.diag(r_meas))
+            nis_k[:, k_s] = bank.update(slots, z)
+            targets_k[:, k_s] = targets
+        updates += n * n_sensors
+        x = bank.x
+        xc = local_centres(x, bank.Y, r_local, r_remote, cfg.weighting, q_of, mask)
+        e = xc + r_local  # e_ii (Eq. 15)
+        for i in range(n):
+            ctrl.check(i, te, e[i, :dim], e[i, dim:])
+        xs = x.reshape(n, n_remote, s)
+        rerr = (xc[:, None, :] - (xs - r_remote))[:, :, :dim]  # e_ji (Eq. 15)
+        eloc = e[:, :dim]
+        costs = (eloc * eloc).sum(axis=1) + (rerr * rerr).sum(axis=(1, 2))  # Eq. 13, unweighted
+        mon.observe(te, others, rerr, costs, targets_k, nis_k)
+        centres = pos + xc[:, :dim]
+        est = np.sqrt(np.mean((xs[:, :, :dim] - (pos[others] - pos[:, None, :])) ** 2, axis=(1, 2)))
+        c_true = (pos - refs_p).mean(axis=0)
+        rec_t.append(te)
+        rec_err.append(np.linalg.norm(pos - refs_p - c_true, axis=1))
+        rec_est.append(est)
+        d = centres[:, None, :] - centres[None, :, :]
+        rec_spread.append(float(np.sqrt((d * d).sum(axis=2)).max()))
+        rec_cost.append(costs)
+        epoch += 1
+        if progress is not None and epoch % 100 == 0:
+            progress(te / cfg.duration_s)
+    del origin_r
+    return FleetResult(cfg, np.array(rec_t), np.array(rec_err), np.array(rec_est), np.array(rec_spread),
+                       np.array(rec_cost), fuel, ctrl.firings.copy(), mon, schedules, updates,
+                       time.perf_counter() - wall0, truth_wall)
