@@ -216,6 +216,8 @@ def _parser() -> argparse.ArgumentParser:
     register_prove(sub)
     from .sim.command import register as register_sim
     register_sim(sub)
+    from .fleet.command import register as register_fleet
+    register_fleet(sub)
     from .fuzz.command import register as register_fuzz
     register_fuzz(sub)
     from .campaign.command import register as register_campaign
