@@ -82,6 +82,14 @@ def resolve_spec(scenario: Path, declared, override=None) -> Path:
 
 
 def cmd_sim(args) -> int:
+    from ..fleet.command import run_paths, split  # kind: fleet scenarios (seed 002) run there
+    fleet, args.scenarios = split(list(args.scenarios))
+    if fleet:
+        if args.scenarios:
+            from ..errors import UsageError
+            raise UsageError("fleet scenarios (kind: fleet) and VISORS scenarios go in separate sim runs")
+        return run_paths(fleet, json_out=args.json, check=args.check, out=args.out,
+                         quiet=bool(getattr(args, "quiet", False)))
     from ..spec.load import load_spec
     from .scenario import load_scenario, read_document
 
