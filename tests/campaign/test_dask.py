@@ -43,3 +43,9 @@ def test_dask_cluster_gives_the_local_pools_results(tmp_path):
     s_dask, s_pool = (json.loads((tmp_path / d / "summary.json").read_text()) for d in ("dask", "pool"))
     for key in ("outcomes", "cam_count_distribution", "worst_runs", "failing_runs", "min_rn_separation_m"):
         assert s_dask[key] == s_pool[key]
+    # the report is one self-contained page, and the worst runs replay alone as scenario files
+    page = (tmp_path / "dask" / "report.html").read_text()
+    assert page.count('src="data:image/png;base64,') == 4 and "<img" in page and "http" not in page
+    assert len(list((tmp_path / "dask" / "report").glob("*.png"))) == 4
+    for w in s_dask["worst_runs"]:
+        assert main(["-q", "sim", "--check", str(tmp_path / "dask" / w["replay"])]) == 0

@@ -154,7 +154,14 @@ def cmd_campaign(args) -> int:
         for i in _indices(args.write_runs, campaign.runs):
             print(write_run(campaign, args.out, i))
         return EXIT_OK
-    store = Store(args.out, campaign.fingerprint, campaign.runs, args.resume)
+    # a Dask cluster is reached first: an unreachable scheduler leaves no store behind
+    cluster = executor.make(None, args.scheduler) if args.scheduler else None
+    try:
+        store = Store(args.out, campaign.fingerprint, campaign.runs, args.resume)
+    except BaseException:
+        if cluster is not None:
+            cluster.close()
+        raise
     done = store.done()
     todo = [i for i in range(runs) if i not in done]
     spec_dir = str(campaign.spec_dir)
@@ -166,7 +173,7 @@ def cmd_campaign(args) -> int:
 
     bar = _Bar(campaign.name, runs, len([i for i in done if i < runs]))
     t0 = time.perf_counter()
-    ex = executor.make(args.workers, args.scheduler) if todo else None
+    ex = cluster or (executor.make(args.workers, None) if todo else None)
     try:
         if ex is not None:
             if not quiet:

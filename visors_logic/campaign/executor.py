@@ -118,10 +118,22 @@ class LocalPool:
 
 class DaskCluster:
     def __init__(self, address: Any):
-        from distributed import Client
+        from ..errors import UsageError
 
+        try:
+            from distributed import Client
+        except ImportError:
+            raise UsageError("--scheduler needs Dask's distributed package: pip install -e '.[campaign]'") from None
         self._own = not hasattr(address, "submit")
-        self.client: Any = Client(address, timeout="20s") if self._own else address
+        if self._own:
+            try:
+                self.client: Any = Client(address, timeout="10s")
+            except (OSError, TimeoutError, ValueError) as exc:
+                raise UsageError(f"--scheduler {address}: cannot reach a Dask scheduler there ({exc}); start one "
+                                 "with `dask scheduler` (and workers with `dask worker ADDRESS`), or leave "
+                                 "--scheduler out to run on this machine's cores") from None
+        else:
+            self.client = address
         info = self.client.scheduler_info()
         self.workers = max(1, sum(int(w.get("nthreads", 1)) for w in info.get("workers", {}).values()))
         self.label = f"Dask cluster {self.client.scheduler.address} ({self.workers} worker threads)"

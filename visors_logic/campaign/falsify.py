@@ -89,7 +89,10 @@ def _evaluate(campaign, points: list[np.ndarray], start_n: int, ex, name: str) -
 def search(campaign, objective: str, budget: int, workers: int | None = None, scheduler: str | None = None,
            popsize: int | None = None, quiet: bool = True, ex=None) -> Result:
     """Spend ``budget`` simulations minimising ``objective`` over the campaign's space."""
-    import cma  # type: ignore[import-untyped]
+    try:
+        import cma  # type: ignore[import-untyped]
+    except ImportError:
+        raise UsageError("falsify needs the cma package (CMA-ES): pip install -e '.[campaign]'") from None
 
     from ..console import progress_reporter
 
