@@ -72,3 +72,58 @@ def test_module_ticks_at_fd_rate_and_sees_table3_orbit(repo, visors_spec):
     rn = np.hypot(rel[:, 0], rel[:, 2])
     assert 19.0 < rn.min() < 21.0
     assert all(fm.agent.state.mode == "science" for fm in modules.values())
+
+
+@pytest.mark.parametrize("burn_mode", ["impulsive", "finite"])
+def test_commanded_burn_changes_the_velocity_by_dv(visors_spec, burn_mode):
+    """Newton, independently of the module: two spacecraft from one state, one burns dv (as an
+    impulse on the hub's velocity state, or as force m dv / T over one FD period T); ten seconds
+    later their velocities differ by dv (to well under 1 %: the gravity gradient over 10 s and a
+    few metres is ~1e-5 of it)."""
+    from Basilisk.simulation import extForceTorque, spacecraft
+    from Basilisk.utilities import SimulationBaseClass, macros, simIncludeGravBody
+
+    from visors_logic.adapters.basilisk import VisorsFaultManagement
+    from visors_logic.adapters.isl import IslLink
+
+    sim = SimulationBaseClass.SimBaseClass()
+    proc = sim.CreateNewProcess("p")
+    proc.addTask(sim.CreateNewTask("fsw", macros.sec2nano(1.0)), 20)
+    proc.addTask(sim.CreateNewTask("dyn", macros.sec2nano(1.0)), 10)
+    grav = simIncludeGravBody.gravBodyFactory()
+    earth = grav.createEarth()
+    earth.isCentralBody = True
+    r0, v0 = [[6978137.0], [0.0], [0.0]], [[0.0], [7557.0], [0.0]]
+    scs = []
+    for name in ("a", "b"):
+        sc = spacecraft.Spacecraft()
+        sc.ModelTag = name
+        sc.hub.mHub = 12.0
+        sc.hub.r_CN_NInit, sc.hub.v_CN_NInit = r0, v0
+        sc.gravField.gravBodies = spacecraft.GravBodyVector(list(grav.gravBodies.values()))
+        sim.AddModelToTask("dyn", sc)
+        scs.append(sc)
+    fm = VisorsFaultManagement(visors_spec, "osc", IslLink(visors_spec.link, ("dsc", "osc")),
+                               burn_mode=burn_mode, mass_kg=12.0)
+    fm.scStateInMsg.subscribeTo(scs[0].scStateOutMsg)
+    if burn_mode == "impulsive":
+        fm.attach_spacecraft(scs[0])
+    else:
+        ext = extForceTorque.ExtForceTorque()
+        ext.ModelTag = "thrust"
+        ext.cmdForceInertialInMsg.subscribeTo(fm.cmdForceOutMsg)
+        scs[0].addDynamicEffector(ext)
+        sim.AddModelToTask("dyn", ext)
+    sim.AddModelToTask("fsw", fm)
+    rec = [sc.scStateOutMsg.recorder() for sc in scs]
+    for r in rec:
+        sim.AddModelToTask("dyn", r)
+    sim.InitializeSimulation()
+    sim.ConfigureStopTime(macros.sec2nano(10.0))
+    sim.ExecuteSimulation()
+    dv = np.array([0.003, -0.002, 0.001])
+    fm.command_burn(dv)
+    sim.ConfigureStopTime(macros.sec2nano(20.0))
+    sim.ExecuteSimulation()
+    diff = np.asarray(rec[0].v_BN_N[-1]) - np.asarray(rec[1].v_BN_N[-1])
+    assert np.linalg.norm(diff - dv) < 1e-2 * np.linalg.norm(dv)

@@ -62,7 +62,7 @@ class VisorsFaultManagement(sysModel.SysModel):
         self.burn_mode, self.mass_kg = burn_mode, float(mass_kg)
         self.fd_period_ns = int(round(spec.fd_period_s / NANO))
         self._next_tick_ns = 0
-        self._force_until_ns = -1
+        self._force_until_ns: int | None = -1
         self._force = np.zeros(3)
         self._spacecraft: Any = None
 
@@ -94,13 +94,18 @@ class VisorsFaultManagement(sysModel.SysModel):
             state = np.concatenate([np.asarray(msg.r_BN_N, float), np.asarray(msg.v_BN_N, float)])
             dv = self.logic.step(now / 1e9, state)
             if dv is not None:
-                self._command(now, dv)
+                self.command_burn(dv)
         payload = messaging.CmdForceInertialMsgPayload()
+        if self._force_until_ns is None:  # a finite burn starts with this write
+            self._force_until_ns = now + self.fd_period_ns
         if now < self._force_until_ns:
             payload.forceRequestInertial = self._force.tolist()
         self.cmdForceOutMsg.write(payload, CurrentSimNanos, self.moduleID)
 
-    def _command(self, now_ns: int, dv_eci: np.ndarray) -> None:
+    def command_burn(self, dv_eci: np.ndarray) -> None:
+        """Execute an ECI delta-v [m/s]: at once on the hub's velocity (impulsive), or as a
+        constant force over the FD period that starts at this module's next output (finite).
+        The module calls it for the burns of its GNC; a scenario may call it too."""
         if self.burn_mode == "impulsive":
             sc = self._spacecraft
             velocity = sc.dynManager.getStateObject(sc.hub.nameOfHubVelocity)
@@ -108,4 +113,4 @@ class VisorsFaultManagement(sysModel.SysModel):
             velocity.setState((v + dv_eci).reshape(3, 1).tolist())
         else:
             self._force = self.mass_kg * np.asarray(dv_eci, float) / self.spec.fd_period_s
-            self._force_until_ns = now_ns + self.fd_period_ns
+            self._force_until_ns = None
