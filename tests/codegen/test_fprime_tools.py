@@ -189,3 +189,16 @@ def test_deployment_prefix_is_a_generate_option(repo, tmp_path, capsys):
                      "--backend", "fprime", "--fprime-deployment", bad]) == 2
         assert "--fprime-deployment" in capsys.readouterr().err
     assert not (tmp_path / "bad").exists()
+
+
+def test_fpp_to_cpp_generates_the_component_bases(generated, model, tmp_path):
+    """The F´ C++ autocoder accepts the model too and writes the two component base classes (with
+    their parameter get/set code) and the topology."""
+    files = _fpp_files(generated, model)
+    _run([_tool("fpp-to-cpp"), "-p", str(generated / "fprime"), *files], tmp_path)
+    made = {p.name for p in tmp_path.iterdir()}
+    for base in ("FaultDetectionComponentAc", "FaultResponseComponentAc"):
+        assert {f"{base}.hpp", f"{base}.cpp"} <= made, sorted(made)
+    header = (tmp_path / "FaultResponseComponentAc.hpp").read_text()
+    for param in ("L2_PRIORITY", "L3_STATUS", "L1_POWER_CYCLE_LIMIT"):
+        assert f"PARAMID_{param}" in header, param
