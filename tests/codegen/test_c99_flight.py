@@ -224,7 +224,8 @@ _HARNESS = r"""
 #include <string.h>
 #include "visors_logic.h"
 /* Every 8-bit entry of every parameter table set to every value 0..255 in turn, FR called for
- * every role and regime and FD stepped; ASan/UBSan abort on any out-of-bounds read. */
+ * every role and regime, FD stepped and both validity checks run; ASan/UBSan abort on any
+ * out-of-bounds read. */
 static uint8_t fr_u8[8][VISORS_L2_N_ROWS + VISORS_L1_N_RULES + 8];
 int main(void)
 {
@@ -280,6 +281,8 @@ int main(void)
                 }
                 visors_fd_reset(&state);
                 (void)visors_fd_step(&f, 1.0, &state, values, statuses);
+                (void)visors_fr_tables_valid(&t);
+                (void)visors_fd_table_valid(&f);
                 (void)fr_u8;
             }
         }
