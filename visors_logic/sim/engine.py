@@ -34,11 +34,12 @@ from ..runtime.state import GroundCommand
 from ..runtime.step import Runtime
 from ..spec import ir
 from . import gnc as G
+from . import meanings as _meanings
 from .link import Link, LinkConfig
-from .plant import INDEX, chief_from_config, make_plant
+from .plant import chief_from_config, make_plant
 from .scenario import Scenario
 
-MEMBERS = ("dsc", "osc")
+MEMBERS = ("dsc", "osc")  # the VISORS pair (kept for importers; the engine reads spec.spacecraft)
 NAV_LINK_TIMEOUT_S = 10.0  # no remote GNSS data for this long: relative navigation degrades
 # The [CONOPS] holding period and chief auto-switch buffer are timers whose end is an event of
 # the spec (fault_response holding.event, auto_switch.buffer_event); the ConOps gives no length.
@@ -103,6 +104,8 @@ class Simulation:
     def __init__(self, scenario: Scenario, spec: ir.Spec, runtime: Runtime | None = None,
                  event_stepping: bool = True):
         self.sc = scenario
+        self.meanings = _meanings.of(spec)
+        self.ids = self.meanings.members
         self.event_stepping = event_stepping
         self.spec = spec
         self.rt = runtime or Runtime(spec)
@@ -118,7 +121,7 @@ class Simulation:
         roe0 = np.asarray(form["roe_m"], float) / a if kind == "custom" else self.targets[kind]
         j2, drag = bool(orbit.get("j2", True)), bool(orbit.get("drag", True))
         self.plant = make_plant(scenario.dynamics, self.chief, roe0,
-                                (float(scenario.ballistic["dsc"]), float(scenario.ballistic["osc"])), j2, drag)
+                                tuple(float(scenario.ballistic[m]) for m in self.ids), j2, drag)
         model = self.plant.model_at(0.0)
         f = model.factors
         self.period = 2 * math.pi / (f.arg_latitude_rate if j2 else f.n)
@@ -134,15 +137,15 @@ class Simulation:
         link = scenario.link
         outages = [(f_.at_s, f_.end_s) for f_ in scenario.faults if f_.what == "isl_outage"]
         self.link = Link(LinkConfig(float(link.get("latency_s", 1.0)), float(link.get("loss_probability", 0.0)),
-                                    outages), MEMBERS, rng, allowed=spec.link, tick_s=spec.fd_period_s)
+                                    outages), self.ids, rng, allowed=spec.link, tick_s=spec.fd_period_s)
         self.rng = rng
         self.members: dict[str, MemberSim] = {}
-        for m in MEMBERS:
+        for m in self.ids:
             agent = Agent(self.rt, m, state=self._initial_state(scenario.spacecraft[m]))
             nav = G.Navigation(ncfg, a, np.random.default_rng(rng.integers(1 << 32)), self.plant.mean_roe(0.0),
                                self.plant.model_at(0.0))
             self.members[m] = MemberSim(m, agent, nav,
-                                        G.CollisionRiskService(rcfg), G.Guidance(gcfg, 1.0 if m == "osc" else -1.0))
+                                        G.CollisionRiskService(rcfg), G.Guidance(gcfg, self._sign(m)))
         self.sub = {s: i for i, s in enumerate(self.rt.subsystems)}
         fr = spec.fault_response
         delays = {**DEFAULT_TIMERS_S, **scenario.timers}
@@ -158,12 +161,34 @@ class Simulation:
         bus = cfg.get("bus", spec.bus.hosts_software)
         running = bool(cfg.get("app_running", bus == spec.bus.hosts_software))
         variables = list(s.variables)
-        if "transfer_target" in cfg and "transfer_target" in rt.var_index:
-            variables[rt.var_index["transfer_target"]] = cfg["transfer_target"]
-        return s.evolve(bus=bus, app_running=running, mode=cfg.get("mode", "standby"),
+        tv = self.meanings.transfer_target
+        if tv is not None and "transfer_target" in cfg and tv in rt.var_index:
+            variables[rt.var_index[tv]] = cfg["transfer_target"]
+        return s.evolve(bus=bus, app_running=running, mode=cfg.get("mode", self.meanings.mode["standby"]),
                         role=cfg.get("role", rt.passive) if running else rt.passive,
-                        regime=cfg.get("regime", "autonomous_nominal"), variables=tuple(variables),
+                        regime=cfg.get("regime", self.meanings.nominal_regime), variables=tuple(variables),
                         epoch=int(cfg.get("epoch", 0)), commissioned=True)
+
+    # ------------------------------------------------------------ meanings (meanings.py)
+    def mode_meaning(self, st) -> str:
+        """What the member's mode is to the GNC (standby, transfer, science, safe, escape, "")."""
+        return self.meanings.meaning(st.mode)
+
+    def target_meaning(self, st) -> str:
+        """The meaning of a Transfer's target mode (standby when the spec has no target variable)."""
+        tv = self.meanings.transfer_target
+        if tv is None or tv not in self.rt.var_index:
+            return "standby"
+        value = str(st.variables[self.rt.var_index[tv]])  # an enum variable: its value is a mode id
+        return self.meanings.meaning(value) or value
+
+    def _sign(self, member: str) -> float:
+        """+1 for the ROE's deputy, -1 for the reference (a reference burn changes the ROE by minus
+        its GVE effect)."""
+        return -1.0 if self.meanings.reference(member) else 1.0
+
+    def _on(self, st, subsystem: str | None) -> bool:
+        return st.subsystem_on[self.sub[subsystem]] if subsystem in self.sub else True
 
     # ------------------------------------------------------------ telemetry
     def _telemetry(self, ms: MemberSim, t: float) -> dict:
@@ -178,8 +203,8 @@ class Simulation:
         """Every simulated telemetry channel of a member at t (pure: no side effect)."""
         f = ms.faults
         st = ms.agent.state
-        prop_on = st.subsystem_on[self.sub["prop"]] if "prop" in self.sub else True
-        isl_on = st.subsystem_on[self.sub["isl"]] if "isl" in self.sub else True
+        prop_on = self._on(st, self.meanings.prop_subsystem)
+        isl_on = self._on(st, self.meanings.link_subsystem)
         values = {
             "prop_temperature_c": 60.0 if ("prop_hw" in f and prop_on) else 20.0,
             "prop_heartbeat_age_s": (t - f["prop_sw"].at_s) if ("prop_sw" in f and prop_on) else 0.0,
@@ -198,12 +223,12 @@ class Simulation:
 
     def _radio_ok(self, ms: MemberSim) -> bool:
         st = ms.agent.state
-        isl_on = st.subsystem_on[self.sub["isl"]] if "isl" in self.sub else True
+        isl_on = self._on(st, self.meanings.link_subsystem)
         return isl_on and "isl_hw" not in ms.faults
 
     def _prop_ok(self, ms: MemberSim) -> bool:
         st = ms.agent.state
-        prop_on = st.subsystem_on[self.sub["prop"]] if "prop" in self.sub else True
+        prop_on = self._on(st, self.meanings.prop_subsystem)
         return (prop_on and "prop_hw" not in ms.faults and "prop_sw" not in ms.faults
                 and "adcs_pointing" not in ms.faults)
 
@@ -219,15 +244,17 @@ class Simulation:
         ends = sorted([f for f in sc.faults if f.duration_s is not None], key=lambda f: f.end_s)
         ground = sorted(sc.ground, key=lambda g: g.at_s)
         gi = si = ei = 0
-        timeline, events = [], []
+        timeline: list = []
+        events: list = []
+        self._events = events  # the run's event log (the event stepper's inline GNC checks append)
         prev: dict[str, Any] = {}
         both_active = both_active_auto = both_man = 0
         role_switches = 0
         autonomous = rt.autonomous_regimes
         active_role = rt.active
         mem = self.members
-        order = [mem[m] for m in MEMBERS]
-        l2_rows: dict[str, dict] = {m: {} for m in MEMBERS}
+        order = [mem[m] for m in self.ids]
+        l2_rows: dict[str, dict] = {m: {} for m in self.ids}
         app_down_row = next((f"l2.row{r.index}" for r in self.spec.fault_response.l2.rows
                              if r.pattern.startswith("0") and set(r.pattern[1:]) <= {"-"}), None)
         next_nav = 0.0
@@ -236,90 +263,94 @@ class Simulation:
         stepper = EventStepper(self) if self.event_stepping else None
         self.ticks = 0
         step = 0
+        gnc_only = False  # this second has only GNC duties: the agents' tick was fast-forwarded
         while step <= n_steps:
             t = float(step)
-            before = {ms.id: ms.agent.state for ms in order}
-            # 1. faults and ground commands
-            while si < len(starts) and starts[si].at_s <= t:
-                f = starts[si]
-                si += 1
-                ms = mem[f.spacecraft]
-                if f.what == "bus_exit_sudden":
-                    ms.pending_bus.append((t, f.bus_event, False))
-                elif f.what == "bus_exit_warning":
-                    ms.pending_bus.append((t, None, True))
-                    ms.pending_bus.append((t + f.warning_s, f.bus_event, False))
-                elif f.what != "isl_outage":
-                    ms.faults[f.what] = f
-                events.append((t, f.spacecraft, f"fault starts: {f.what}"))
-            while ei < len(ends) and ends[ei].end_s <= t:
-                f = ends[ei]
-                ei += 1
-                ms = mem[f.spacecraft]
-                if ms.faults.get(f.what) is f:
-                    del ms.faults[f.what]
-                    events.append((t, f.spacecraft, f"fault ends: {f.what}"))
-            cmds: dict[str, list] = {m: [] for m in MEMBERS}
-            while gi < len(ground) and ground[gi].at_s <= t:
-                g = ground[gi]
-                gi += 1
-                cmds[g.spacecraft].append(GroundCommand(g.kind, g.name, g.epoch))
-                events.append((t, g.spacecraft, f"ground: {g.kind} {g.name}"))
-            # 2-3. telemetry, link, tick
-            outs = {}
-            for ms in order:
-                m = ms.id
-                inbox = self.link.receive(t, m, self._radio_ok(ms))
-                if inbox:
-                    ms.last_rx = t
-                bus_event, warning = None, False
-                if ms.pending_bus and ms.pending_bus[0][0] <= t:
-                    _, bus_event, warning = ms.pending_bus.pop(0)
-                tel = self._telemetry(ms, t)
-                ev = ms.events
-                ms.events = []
-                if ms.timers:
-                    due = [e for e, at in ms.timers.items() if at <= t]
-                    for e in due:
-                        del ms.timers[e]
-                    ev = ev + due
-                outs[m] = ms.agent.tick(t, tel, inbox, ev, cmds[m], bus_event, warning)
-                self.ticks += 1
-                dec = outs[m].decision
-                if dec is not None and dec.level == "L2" and dec.rule.startswith("l2.row"):
-                    l2_rows[m].setdefault(dec.rule, t)
-                elif app_down_row and any(line.startswith("app stopping: shutdown notice") for line in outs[m].log):
-                    # the assert handler / bus warning path: FR decided on the dying app's statuses,
-                    # which only the fsw_app_local = 0 row matches (runtime step._shutdown)
-                    l2_rows[m].setdefault(app_down_row, t)
-                for flag, (e, delay) in self.timer_delays.items():
-                    was, now = getattr(before[m], flag), getattr(ms.agent.state, flag)
-                    if now and (not was or e in ev):
-                        ms.timers[e] = t + delay
-                    elif not now:
-                        ms.timers.pop(e, None)
-                if "fsw_assert" in ms.faults and not ms.agent.state.app_running:
-                    del ms.faults["fsw_assert"]  # the assert was handled: the app is down
-            for ms in order:
-                other = "osc" if ms.id == "dsc" else "dsc"
-                self.link.send(t, ms.id, other, outs[ms.id].messages, self._radio_ok(ms))
-            # timelines, role bookkeeping, invariants
-            a_s, b_s = order[0].agent.state, order[1].agent.state
-            for ms, st in ((order[0], a_s), (order[1], b_s)):
-                key = (st.bus, st.app_running, st.mode, st.role, st.regime)
-                old = prev.get(ms.id)
-                if key != old:
-                    if old is not None and old[3] != key[3]:
-                        role_switches += 1
-                    prev[ms.id] = key
-                    timeline.append((t, ms.id) + key)
-                for line in outs[ms.id].log:
-                    events.append((t, ms.id, line))
-                self._power_cycle_repairs(ms, st)
-            if a_s.role == active_role and b_s.role == active_role and a_s.app_running and b_s.app_running:
-                both_active += 1
-                if a_s.regime in autonomous or b_s.regime in autonomous:
-                    both_active_auto += 1
+            before: dict | None = None
+            outs: dict | None = None
+            if not gnc_only:
+                before = {ms.id: ms.agent.state for ms in order}
+                # 1. faults and ground commands
+                while si < len(starts) and starts[si].at_s <= t:
+                    f = starts[si]
+                    si += 1
+                    ms = mem[f.spacecraft]
+                    if f.what == "bus_exit_sudden":
+                        ms.pending_bus.append((t, f.bus_event, False))
+                    elif f.what == "bus_exit_warning":
+                        ms.pending_bus.append((t, None, True))
+                        ms.pending_bus.append((t + f.warning_s, f.bus_event, False))
+                    elif f.what != "isl_outage":
+                        ms.faults[f.what] = f
+                    events.append((t, f.spacecraft, f"fault starts: {f.what}"))
+                while ei < len(ends) and ends[ei].end_s <= t:
+                    f = ends[ei]
+                    ei += 1
+                    ms = mem[f.spacecraft]
+                    if ms.faults.get(f.what) is f:
+                        del ms.faults[f.what]
+                        events.append((t, f.spacecraft, f"fault ends: {f.what}"))
+                cmds: dict[str, list] = {m: [] for m in self.ids}
+                while gi < len(ground) and ground[gi].at_s <= t:
+                    g = ground[gi]
+                    gi += 1
+                    cmds[g.spacecraft].append(GroundCommand(g.kind, g.name, g.epoch))
+                    events.append((t, g.spacecraft, f"ground: {g.kind} {g.name}"))
+                # 2-3. telemetry, link, tick
+                outs = {}
+                for ms in order:
+                    m = ms.id
+                    inbox = self.link.receive(t, m, self._radio_ok(ms))
+                    if inbox:
+                        ms.last_rx = t
+                    bus_event, warning = None, False
+                    if ms.pending_bus and ms.pending_bus[0][0] <= t:
+                        _, bus_event, warning = ms.pending_bus.pop(0)
+                    tel = self._telemetry(ms, t)
+                    ev = ms.events
+                    ms.events = []
+                    if ms.timers:
+                        due = [e for e, at in ms.timers.items() if at <= t]
+                        for e in due:
+                            del ms.timers[e]
+                        ev = ev + due
+                    outs[m] = ms.agent.tick(t, tel, inbox, ev, cmds[m], bus_event, warning)
+                    self.ticks += 1
+                    dec = outs[m].decision
+                    if dec is not None and dec.level == "L2" and dec.rule.startswith("l2.row"):
+                        l2_rows[m].setdefault(dec.rule, t)
+                    elif app_down_row and any(line.startswith("app stopping: shutdown notice") for line in outs[m].log):
+                        # the assert handler / bus warning path: FR decided on the dying app's statuses,
+                        # which only the fsw_app_local = 0 row matches (runtime step._shutdown)
+                        l2_rows[m].setdefault(app_down_row, t)
+                    for flag, (e, delay) in self.timer_delays.items():
+                        was, now = getattr(before[m], flag), getattr(ms.agent.state, flag)
+                        if now and (not was or e in ev):
+                            ms.timers[e] = t + delay
+                        elif not now:
+                            ms.timers.pop(e, None)
+                    if "fsw_assert" in ms.faults and not ms.agent.state.app_running:
+                        del ms.faults["fsw_assert"]  # the assert was handled: the app is down
+                for ms in order:
+                    other = self.meanings.other(ms.id)
+                    self.link.send(t, ms.id, other, outs[ms.id].messages, self._radio_ok(ms))
+                # timelines, role bookkeeping, invariants
+                a_s, b_s = order[0].agent.state, order[1].agent.state
+                for ms, st in ((order[0], a_s), (order[1], b_s)):
+                    key = (st.bus, st.app_running, st.mode, st.role, st.regime)
+                    old = prev.get(ms.id)
+                    if key != old:
+                        if old is not None and old[3] != key[3]:
+                            role_switches += 1
+                        prev[ms.id] = key
+                        timeline.append((t, ms.id) + key)
+                    for line in outs[ms.id].log:
+                        events.append((t, ms.id, line))
+                    self._power_cycle_repairs(ms, st)
+                if a_s.role == active_role and b_s.role == active_role and a_s.app_running and b_s.app_running:
+                    both_active += 1
+                    if a_s.regime in autonomous or b_s.regime in autonomous:
+                        both_active_auto += 1
             # 4. guidance and execution
             man = 0
             for ms in order:
@@ -345,6 +376,7 @@ class Simulation:
                 k_rec += 1
             if progress and step % prog_every == 0:
                 progress(step / max(1, n_steps))
+            gnc_only = False
             if stepper is not None:
                 bounds: list[float] = [n_steps + 1]
                 if si < len(starts):
@@ -354,19 +386,23 @@ class Simulation:
                 if gi < len(ground):
                     bounds.append(ground[gi].at_s)
                 bounds.extend(at for ms in order for at in ms.timers.values())
-                t_next = stepper.quiet_until(step, before, outs, next_nav, min(bounds))
-                if t_next > step + 1:
+                t_next, limit = stepper.quiet_until(step, before, outs, next_nav, min(bounds))
+                if limit >= step + 1:
                     now = (order[0].nav.sigma, order[1].nav.sigma)
-                    t_end, sigma_changes = stepper.fast_forward(step, t_next - 1, next_nav)
-                    t_next = t_end + 1
-                    n_skip = t_next - step - 1
+                    target = t_next if t_next <= limit else t_next - 1
+                    reached, gnc_only, sigma_changes = stepper.fast_forward(step, target, next_nav,
+                                                                            t_next <= limit)
+                    t_next = reached if gnc_only else reached + 1
+                    # the seconds fast-forwarded (a GNC-only second among them: its guidance
+                    # counts its own both-maneuvering second)
+                    n_skip = reached - step
                     a_s, b_s = order[0].agent.state, order[1].agent.state
                     if a_s.role == active_role and b_s.role == active_role and a_s.app_running and b_s.app_running:
                         both_active += n_skip
                         if a_s.regime in autonomous or b_s.regime in autonomous:
                             both_active_auto += n_skip
                     if man == 2:
-                        both_man += n_skip
+                        both_man += n_skip - (1 if gnc_only else 0)
                     ci = 0
                     while k_rec < rec_t.size and rec_t[k_rec] < t_next:
                         while ci < len(sigma_changes) and sigma_changes[ci][0] <= rec_t[k_rec]:
@@ -400,8 +436,9 @@ class Simulation:
     # ------------------------------------------------------------ pieces
     def _power_cycle_repairs(self, ms: MemberSim, st) -> None:
         """A power cycle (L1) clears a non-persistent SW fault of that subsystem."""
-        if "prop" in self.sub:
-            n = st.power_cycles[self.sub["prop"]]
+        prop = self.meanings.prop_subsystem
+        if prop in self.sub:
+            n = st.power_cycles[self.sub[prop]]
             if n != ms.prop_cycles_seen:
                 ms.prop_cycles_seen = n
                 f = ms.faults.get("prop_sw")
@@ -425,13 +462,12 @@ class Simulation:
     def _guide(self, ms: MemberSim, t: float, events: list) -> None:
         st = ms.agent.state
         gd = ms.guidance
-        target = (str(st.variables[self.rt.var_index["transfer_target"]]) if "transfer_target" in self.rt.var_index
-                  else "standby")  # an enum variable: its value is a str
-        context = (st.mode, target if st.mode == "transfer" else "")
+        mode, target = self.mode_meaning(st), self.target_meaning(st)
+        context = (mode, target if mode == "transfer" else "")
         if "planner_fail" not in ms.faults and (context != gd.context or t >= gd.next_cycle):
             model, x = self._estimate(ms, t)
             risk = ms.risk.value(t)
-            gd.replan(t, st.mode, target, model, x, ms.nav.sigma, self.targets, ms.nav.covariance(),
+            gd.replan(t, mode, target, model, x, ms.nav.sigma, self.targets, ms.nav.covariance(),
                       risk if risk < G.NO_RISK_S else None)
         burn = gd.due(t)
         if burn is None:
@@ -441,10 +477,10 @@ class Simulation:
             events.append((t, ms.id, f"burn skipped (propulsion unavailable): {burn.purpose}"))
             return
         dv = G.execute(burn.dv, self.gcfg, self.rng)
-        self.plant.impulse(t, INDEX[ms.id], dv)
+        self.plant.impulse(t, self.ids.index(ms.id), dv)
         # the filters learn the commanded burn: the member's own, and the remote's if the ISL
         # carries its announcement; the execution error is added to their covariance
-        sign = 1.0 if ms.id == "osc" else -1.0
+        sign = self._sign(ms.id)
         exec_sigma = np.hypot(self.gcfg.exec_scale * np.abs(burn.dv), self.gcfg.exec_abs_m_s)
         link_up = not self.link.out(t) and all(self._radio_ok(o) for o in self.members.values())
         for other in self.members.values():
@@ -458,27 +494,28 @@ class Simulation:
             other.risk.invalidate()
         if burn.purpose == "cam":
             ms.cams += 1
-            ms.events.append("cam_complete")
+            ms.events.append(self.meanings.gnc_event["cam_complete"])
 
     def _gnc_events(self, ms: MemberSim, t: float, events: list) -> None:
         st = ms.agent.state
-        if st.mode == "science":
+        mode = self.mode_meaning(st)
+        if mode == "science":
             if ms.science_since is None:
                 ms.science_since, ms.campaign_sent = t, False
             elif not ms.campaign_sent and t - ms.science_since >= self.gcfg.science_orbits * self.period:
-                ms.events.append("campaign_complete")
+                ms.events.append(self.meanings.gnc_event["campaign_complete"])
                 ms.campaign_sent = True
                 events.append((t, ms.id, "GNC: campaign_complete"))
         else:
             ms.science_since = None
-        if st.mode == "transfer":
-            target = str(st.variables[self.rt.var_index["transfer_target"]])  # an enum variable: a str
+        if mode == "transfer":
+            target = self.target_meaning(st)
             if ms.transfer_ctx != ("transfer", target):
                 ms.transfer_ctx, ms.reached_sent = ("transfer", target), False
             if not ms.reached_sent and t % 60.0 == 0.0 and not ms.guidance.plan:
                 _, x = self._estimate(ms, t, with_model=False)
                 if ms.guidance.transfer_done(x, self.targets[target], self.a, target):
-                    ms.events.append("orbit_reached")
+                    ms.events.append(self.meanings.gnc_event["orbit_reached"])
                     ms.reached_sent = True
                     events.append((t, ms.id, f"GNC: orbit_reached ({target})"))
         else:

@@ -44,6 +44,8 @@ class EventStepper:
         self.key = {m: None for m in sim.members}
         self.last_msg = {m: None for m in sim.members}
         self.skipped = 0
+        self._readers: dict[str, list[tuple[int, int]]] | None = None
+        self._timer: dict[str, bool] = {}
 
     # ------------------------------------------------------------------ the quiet test
     def _fixed_point(self, ms, before, out) -> bool:
@@ -57,70 +59,93 @@ class EventStepper:
         a = ms.agent
         return a.state.app_running and a._isl_on()
 
-    def quiet_until(self, step: int, before: dict, outs: dict, next_nav: float, t_sched: float) -> int:
-        """The first second >= step + 1 that must be ticked normally (step + 1: no skip)."""
+    def quiet_until(self, step: int, before: dict | None, outs: dict | None, next_nav: float,
+                    t_sched: float) -> tuple[int, int]:
+        """(t_next, agent_limit): the next second the engine must process and the last second
+        through which both agents are known to stay quiet (< step + 1: none, and t_next = step + 1
+        is ticked). t_next <= agent_limit makes t_next a *GNC-only* second: only the simulation's
+        own duties (a burn, a re-plan, a navigation slot, GNC-046) fall due there, the agents'
+        ticks through it are quiet and are fast-forwarded instead of run. ``outs is None``: the
+        agents were not ticked at ``step`` (it was GNC-only or fast-forwarded)."""
         sim = self.sim
-        nxt = step + 1
-        for m, ms in sim.members.items():
-            out = outs[m]
-            key = _soh_key(out.messages[0]) if out.messages else None
-            if self._fixed_point(ms, before[m], out):
-                self.quiet[m] = self.quiet[m] + 1 if key == self.key[m] else 1
-            else:
-                self.quiet[m] = 0
-            self.key[m] = key
-            self.last_msg[m] = out.messages[0] if out.messages else None
+        none = (step + 1, step)
+        if outs is None:
+            for m in self.quiet:
+                self.quiet[m] += 1
+        else:
+            self._timer = {}  # the FD persistence runs moved: _prepare_inputs looks again
+            assert before is not None
+            for m, ms in sim.members.items():
+                out = outs[m]
+                key = _soh_key(out.messages[0]) if out.messages else None
+                if self._fixed_point(ms, before[m], out):
+                    self.quiet[m] = self.quiet[m] + 1 if key == self.key[m] else 1
+                else:
+                    self.quiet[m] = 0
+                self.key[m] = key
+                self.last_msg[m] = out.messages[0] if out.messages else None
         link = sim.link
-        if link.c.loss_probability > 0.0:
-            return nxt
+        if not link.predictable:
+            return none
         if any(q < link.delay + 1 for q in self.quiet.values()):
-            return nxt
+            return none
         t = float(step)
-        bounds = [t_sched]
+        agent_b = [t_sched]
         for a, b in link.outages:
             for x in (a, b):
                 if x > t:
-                    bounds.append(x)
+                    agent_b.append(x)
+        sim_b = []
         keep = not link.allowed.drop and link.allowed.delay
         for m, ms in sim.members.items():
+            if ms.events:
+                return none  # GNC events for the agents' next tick
             other = next(o for o in sim.members.values() if o is not ms)
             q = link.queues[other.id]
             if any(type(x) is not StateOfHealth or _soh_key(x) != self.key[m] for _, x in q):
-                return nxt
+                return none
             blocked = not sim._radio_ok(ms) or not sim._radio_ok(other) or link.out(t)
             if keep and blocked and (self._sends(ms) or q):
-                return nxt
+                return none
             if ms.pending_bus:
-                bounds.append(ms.pending_bus[0][0])
+                agent_b.append(ms.pending_bus[0][0])
             if "fsw_assert" in ms.faults:
-                return nxt
+                return none
             gd = ms.guidance
             if sim.rt.maneuvering(ms.agent.state):
                 if "planner_fail" not in ms.faults:
-                    bounds.append(gd.next_cycle)
+                    sim_b.append(gd.next_cycle)
                 if gd.plan:
-                    bounds.append(gd.plan[0].t)
+                    sim_b.append(gd.plan[0].t)
             elif gd.plan or gd.context:
-                return nxt
-            bounds.append(self._next_slot_due(ms, t, next_nav))
-        t_next = int(min(max(t + 1.0, math.ceil(b - 1e-9)) for b in bounds if b < math.inf))
-        if t_next <= step + 1:
-            return nxt
+                return none
+            sim_b.append(self._next_slot_due(ms, t, next_nav))
+
+        def second(b: float) -> int:
+            return int(max(t + 1.0, math.ceil(b - 1e-9)))
+
+        agent_next = min(second(b) for b in agent_b if b < math.inf)
+        sim_next = min((second(b) for b in sim_b if b < math.inf), default=agent_next)
+        limit = agent_next - 1
+        if limit < step + 1:
+            return none
+        hi = sim_next if sim_next <= limit else limit
         # the time-dependent inputs (telemetry channels, the time since the last remote message)
         # are monotonic between events: if they are unchanged at the last second to skip they are
         # unchanged all along; otherwise bisect for the last second at which they are
+        self._prepare_inputs()
         if not self._inputs_unchanged(step + 1):
-            return nxt
-        lo, hi = step + 1, t_next - 1
-        if not self._inputs_unchanged(hi):
-            while hi - lo > 1:
-                mid = (lo + hi) // 2
-                if self._inputs_unchanged(mid):
-                    lo = mid
-                else:
-                    hi = mid
-            t_next = lo + 1
-        return t_next
+            return none
+        if self._inputs_unchanged(hi):
+            return min(sim_next, agent_next), hi
+        lo = step + 1
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if self._inputs_unchanged(mid):
+                lo = mid
+            else:
+                hi = mid
+        return min(sim_next, lo + 1), lo
 
     def _next_slot_due(self, ms, t: float, next_nav: float) -> float:
         """First 10 s navigation/GNC slot after t at which this member has anything to do other
@@ -140,19 +165,20 @@ class EventStepper:
                 due.append(slot(t))
             else:
                 due.append(slot(r.t_eval + r.c.period_s))
-            if st.mode == "science":
+            mode = sim.mode_meaning(st)
+            if mode == "science":
                 if ms.science_since is None:
                     due.append(slot(t))
                 elif not ms.campaign_sent:
                     due.append(slot(ms.science_since + sim.gcfg.science_orbits * sim.period))
             elif ms.science_since is not None:
                 due.append(slot(t))
-            if st.mode == "transfer":
-                target = st.variables[sim.rt.var_index["transfer_target"]]
+            if mode == "transfer":
+                target = sim.target_meaning(st)
                 if ms.transfer_ctx != ("transfer", target):
                     due.append(slot(t))
-                elif not ms.reached_sent:
-                    due.append(60.0 * math.ceil((slot(t) - 1e-9) / 60.0))
+                # (the 60 s orbit_reached checks are flown inside the skip, _fly_slots; with a
+                # plan under way they wait for its burns or re-plan, bounds of the skip already)
             elif ms.transfer_ctx != ():
                 due.append(slot(t))
         return min(due)
@@ -169,64 +195,110 @@ class EventStepper:
             return float(s)
         return ms.agent.db.last_remote_time
 
+    def _prepare_inputs(self) -> None:
+        """Per member, before the _inputs_unchanged probes of one quiet_until: whether an FD
+        persistence timer is running (then nothing may be skipped) and, per telemetry channel,
+        the conditions that read it (only those can change when the channel does)."""
+        sim = self.sim
+        if self._readers is None:
+            from ..spec import expr as E
+            readers: dict[str, list[tuple[int, int]]] = {}
+            for i, mon in enumerate(sim.spec.monitors):
+                for j, c in enumerate(mon.conditions):
+                    for name in ({c.channel} if c.channel else E.names(c.expr)):
+                        readers.setdefault(name, []).append((i, j))
+            self._readers = readers
+        if self._timer:
+            return  # unchanged since the last real tick (a skip never starts with a timer running)
+        for m, ms in sim.members.items():
+            fd = ms.agent.fd
+            self._timer[m] = ms.agent.state.app_running and any(
+                r > 0 and (r - 1) * fd.period + _EPS < persistence
+                for (_s, _w, _a, conds), runs in zip(fd._monitors, fd._runs)
+                for (_fn, persistence), r in zip(conds, runs))
+
     def _inputs_unchanged(self, s: int) -> bool:
         """At second s (with the telemetry the sim will write then), every FD condition is as true
         as it is now, and those true are already held past their persistence. Telemetry may move
         (a countdown, an age) as long as no condition changes: the FD statuses, and so the
-        agent's step, stay the same; fast_forward writes the values of the last second."""
+        agent's step, stay the same; fast_forward writes the values of the last second. Only
+        the conditions that read a channel whose value differs at s are evaluated."""
         sim = self.sim
-        for ms in sim.members.values():
+        readers = self._readers
+        assert readers is not None
+        for m, ms in sim.members.items():
             agent = ms.agent
             if not agent.state.app_running:
                 continue
-            fd = agent.fd
-            env = dict(agent.db.values)
-            # telemetry as the sim will write it at s (e.g. the GNC-046 countdown, a heartbeat age)
-            env.update(sim._telemetry_values(ms, float(s)))
-            if "time_since_remote_msg_s" in env:
-                env["time_since_remote_msg_s"] = max(0.0, s - self._last_remote_time(ms, s))
+            if self._timer[m]:
+                return False  # a persistence timer is running
+            values = agent.db.values
+            new = sim._telemetry_values(ms, float(s))
+            if "time_since_remote_msg_s" in values:
+                new["time_since_remote_msg_s"] = max(0.0, s - self._last_remote_time(ms, s))
+            changed = [k for k, v in new.items() if values.get(k, v) != v]
+            if not changed:
+                continue
+            env = dict(values)
+            env.update(new)
             env.update(agent.statuses)
-            for (_status, _w, _all, conds), runs in zip(fd._monitors, fd._runs):
-                for (fn, persistence), r in zip(conds, runs):
-                    true_now = r > 0
-                    if true_now and (r - 1) * fd.period + _EPS < persistence:
-                        return False  # a persistence timer is running
-                    if bool(fn(env)) != true_now:
+            fd = agent.fd
+            for k in changed:
+                for i, j in readers.get(k, ()):
+                    fn = fd._monitors[i][3][j][0]
+                    if bool(fn(env)) != (fd._runs[i][j] > 0):
                         return False
         return True
 
     # ------------------------------------------------------------------ the skip
-    def _measurements(self, step: int, t_end: int, next_nav: float) -> tuple[int, list]:
-        """Fly the navigation measurements that fall due on the 10 s slots in (step, t_end].
+    def _transfer_checks(self, ms) -> bool:
+        """Whether this member's GNC checks orbit_reached on the 60 s slots (gnc_events): in
+        Transfer, context noted, not yet reached, no plan under way."""
+        sim = self.sim
+        st = ms.agent.state
+        return (st.app_running and sim.mode_meaning(st) == "transfer" and not ms.reached_sent
+                and not ms.guidance.plan and ms.transfer_ctx == ("transfer", sim.target_meaning(st)))
+
+    def _fly_slots(self, step: int, t_end: int, next_nav: float) -> tuple[int, str, list]:
+        """Fly the 10 s navigation/GNC slots in (step, t_end] that only the GNC sees.
 
         A measurement changes only its member's filter (own random stream), which the agents
-        never read; the GNC-046 evaluation it may trigger (sigma grown past regrow_factor) and
-        every other slot duty are events. So the slot's measurements are applied here, in member
-        order; if a GNC-046 evaluation becomes due at slot s, the skip ends at s - 1 and the engine
-        ticks s normally (its measurements are then no longer due: t_meas = s). Returns (t_end,
-        [(time, sigma dsc, sigma osc)] after each slot with measurements) for the records.
+        never read; an orbit_reached check of a Transfer (every 60 s) only reads that filter and
+        only speaks to the agents when it succeeds. Both are flown here, in the engine's order
+        (per member: measurement, GNC-046 due?, GNC events). Outcomes: "done" (all slots through
+        t_end flown); "gnc" at slot s: a GNC-046 evaluation is due there (sigma grown past
+        regrow_factor): s becomes a GNC-only second of the engine (its measurements are then no
+        longer due: t_meas = s); "tick" at slot s: a check succeeded, the event is queued and the
+        agents tick at s + 1. Returns (slot reached, outcome, [(time, sigma of each member)]
+        after each slot that changed a filter) for the records.
         """
         from .engine import NAV_LINK_TIMEOUT_S
         sim = self.sim
         members = list(sim.members.values())
-        changes = []
+        changes: list = []
         receives = {ms.id: self._receives(ms, float(step + 1)) for ms in members}
-        s = (next_nav + NAV_SLOT_S * math.ceil((step + 1 - next_nav) / NAV_SLOT_S - 1e-12) if next_nav <= step
-             else next_nav)
+        checking = [ms for ms in members if self._transfer_checks(ms)]
+
+        def slot_at_or_after(x: float) -> float:
+            return next_nav + NAV_SLOT_S * math.ceil((x - next_nav) / NAV_SLOT_S - 1e-12)
+
+        s = slot_at_or_after(step + 1) if next_nav <= step else next_nav
+        revisit = math.inf  # a check moved a filter without a measurement: look at GNC-046 next slot
         while s <= t_end:
-            soonest = math.inf
+            soonest = revisit
             for ms in members:
                 nav = ms.nav
                 due_at = nav.t_meas + nav.c.meas_period_s
                 if "nav_diverged" not in ms.faults and (receives[ms.id] or due_at - ms.last_rx <= NAV_LINK_TIMEOUT_S):
                     soonest = min(soonest, due_at)
+            if checking:
+                soonest = min(soonest, 60.0 * math.ceil((s - 1e-9) / 60.0))
             if soonest == math.inf:
                 break
             if soonest > s:
-                s = next_nav + NAV_SLOT_S * math.ceil((soonest - next_nav) / NAV_SLOT_S - 1e-12)
+                s = slot_at_or_after(soonest)
                 continue
-            if s > t_end:
-                break
+            revisit = math.inf
             did = False
             for ms in members:
                 last_rx = float(s) if receives[ms.id] else ms.last_rx
@@ -234,22 +306,45 @@ class EventStepper:
                 if ms.nav.measurement_due(float(s), degraded):
                     ms.nav.update(float(s), sim.plant.mean_roe(float(s)), sim.plant.model_at(float(s)))
                     did = True
-            if did:
-                changes.append((float(s), members[0].nav.sigma, members[1].nav.sigma))
             if any(ms.agent.state.app_running and ms.risk.due(float(s), ms.nav.sigma) for ms in members):
-                return int(s) - 1, changes
+                if did:
+                    changes.append((float(s), *(ms.nav.sigma for ms in members)))
+                return int(s), "gnc", changes
+            fired = False
+            if s % 60.0 == 0.0:
+                for ms in checking:
+                    moved = ms.nav.t < s
+                    sim._gnc_events(ms, float(s), sim._events)
+                    did = did or moved
+                    if moved:
+                        revisit = s + NAV_SLOT_S
+                    fired = fired or bool(ms.events)
+            if did:
+                changes.append((float(s), *(ms.nav.sigma for ms in members)))
+            if fired:
+                return int(s), "tick", changes
             s += NAV_SLOT_S
-        return t_end, changes
+        return t_end, "done", changes
 
-    def fast_forward(self, step: int, t_end: int, next_nav: float = math.inf) -> tuple[int, list]:
-        """Apply what ticks step + 1 .. t_end would have done (all quiet), flying the navigation
-        measurements due meanwhile; may stop earlier (see _measurements). Returns (t_end,
-        sigma change points)."""
-        t_end, changes = self._measurements(step, t_end, next_nav)
-        if t_end <= step:
-            return step, changes
-        self._fast_forward(step, t_end)
-        return t_end, changes
+    def fast_forward(self, step: int, t_end: int, next_nav: float = math.inf,
+                     gnc_only: bool = False) -> tuple[int, bool, list]:
+        """Apply what the quiet ticks step + 1 .. t_end would have done, flying the navigation
+        measurements due meanwhile. ``gnc_only``: t_end is a GNC-only second (quiet_until). The
+        measurements may stop earlier at a slot s <= t_end where GNC-046 falls due
+        (_measurements): s is then GNC-only (the agents are quiet through t_end). Returns
+        (the second reached, whether it is GNC-only, sigma change points)."""
+        # a GNC-only second's own slot duties come after its guidance (a burn first), as in
+        # the 1 Hz loop: its section 5 flies them
+        fly_to = t_end - 1 if gnc_only else t_end
+        reached, outcome, changes = self._fly_slots(step, fly_to, next_nav)
+        if outcome == "gnc":
+            gnc_only = True
+        elif outcome == "tick":
+            gnc_only = False
+        else:
+            reached = t_end
+        self._fast_forward(step, reached)
+        return reached, gnc_only, changes
 
     def _fast_forward(self, step: int, t_end: int) -> None:
         sim = self.sim

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .roe import RelativeOrbitModel, gve_matrix
+from .roe import RelativeOrbitModel, gve_matrix, rtn_to_roe_matrix
 from .safety import GNC046_HORIZON_S, GNC046_THRESHOLD_M, min_rn_separation, rn_margin
 
 STANDBY_MIN_RN_M = 200.0    # [CONOPS] Table 3
@@ -166,12 +166,11 @@ class Navigation:
             self._propagate(t - self.t)  # (the model is re-anchored below: no need to re-epoch it)
         self.model = model  # re-anchor the chief from the member's own absolute GNSS
         self.t = t
-        from .roe import rtn_to_roe_matrix
         m_inv = rtn_to_roe_matrix(model.chief.a_m, model.chief.u_rad)
         r = m_inv @ self._r_rtn @ m_inv.T
         z = np.asarray(true_mean_roe, float) + m_inv @ (self._r_sd * self.rng.standard_normal(6))
         s_mat = self.P + r
-        k = np.linalg.solve(s_mat.T, self.P.T).T
+        k = np.linalg.solve(s_mat, self.P).T  # P S^-1 (both symmetric)
         self.x = self.x + k @ (z - self.x)
         ik = _EYE6 - k
         self.P = ik @ self.P @ ik.T + k @ r @ k.T

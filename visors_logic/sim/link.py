@@ -45,7 +45,7 @@ class LinkConfig:
 
 
 class Link:
-    def __init__(self, config: LinkConfig, members: tuple[str, str], rng: np.random.Generator,
+    def __init__(self, config: LinkConfig, members: tuple[str, ...], rng: np.random.Generator,
                  allowed: ir.Link | None = None, tick_s: float = 1.0):
         self.c = config
         self.allowed = allowed = allowed if allowed is not None else ir.Link()
@@ -62,6 +62,12 @@ class Link:
         self.sent = {m: 0 for m in members}
         self.delivered = {m: 0 for m in members}
         self.lost = {m: 0 for m in members}
+
+    @property
+    def predictable(self) -> bool:
+        """No random misbehaviour: what the link does follows from the schedule alone (event
+        stepping may then fast-forward the periodic traffic, events.py)."""
+        return self.c.loss_probability == 0.0
 
     def out(self, t: float) -> bool:
         for a, b in self.outages:

@@ -8,8 +8,12 @@ Two interchangeable dynamics back ends, selected by a scenario's ``dynamics:`` k
   propagation costs one 6x6 STM per query and nothing per second. It omits short-period J2
   terms and relative effects of order e_c |x| and |x|^2 (sub-metre at 200 m).
 * ``truth``: both spacecraft integrated in ECI with :func:`.truth.propagate` (two-body + J2 +
-  drag with per-spacecraft ballistic coefficients, RK4 at 10 s, 1 s dense output), in chunks
-  of ``chunk_s`` seconds; an impulse cuts the current chunk at its time and starts a new one.
+  drag with per-spacecraft ballistic coefficients, RK4 on an absolute 10 s node grid), in
+  chunks up to the next multiple of ``chunk_s`` seconds; an impulse cuts the current chunk at its
+  time and starts a new one (one partial RK4 step back onto the grid). States between nodes
+  come from quintic Hermite dense output, computed only where asked (an impulse, a record time
+  off the grid); the engine's queries (navigation slots every 10 s) fall on nodes, whose mean
+  elements are computed for a whole chunk at once (vectorised), when first asked.
   The relative state reported is osculating (RTN from eci_to_rtn, ROE from roe_from_states);
   what the GNC sees is *mean*: the scenario's mean chief elements and mean ROE are mapped to
   osculating ECI states at the start, and every query of the GNC (mean_roe, model_at, history's
@@ -22,6 +26,7 @@ geometric reference, whatever the roles). A DSC impulse changes the ROE by minus
 """
 from __future__ import annotations
 
+import bisect
 import math
 
 import numpy as np
@@ -53,11 +58,12 @@ class RoePlant:
 
     kind = "roe"
 
-    def __init__(self, chief: ChiefOrbit, roe0: np.ndarray, ballistic: tuple[float, float], j2: bool = True,
+    def __init__(self, chief: ChiefOrbit, roe0: np.ndarray, ballistic: tuple[float, ...], j2: bool = True,
                  drag: bool = True):
         rate = differential_drag_rate(chief.a_m, chief.i_rad, ballistic[0], ballistic[1],
                                       chief.eccentricity) if drag else 0.0
         self.j2, self.da_rate = j2, rate
+        self._last: tuple[float, RelativeOrbitModel, np.ndarray] | None = None
         self.segments: list[tuple[float, RelativeOrbitModel, np.ndarray]] = [
             (0.0, RelativeOrbitModel(chief, j2=j2, da_rate_per_s=rate), np.asarray(roe0, float).copy())]
 
@@ -73,7 +79,12 @@ class RoePlant:
 
     def roe(self, t: float) -> np.ndarray:
         t0, model, x0 = self.segments[-1]
-        return model.propagate1(x0, t - t0)
+        cached = self._last
+        if cached is not None and cached[0] == t and cached[1] is model:
+            return cached[2].copy()  # both members measure at the same slot
+        x = model.propagate1(x0, t - t0)
+        self._last = (t, model, x)
+        return x.copy()
 
     def mean_roe(self, t: float) -> np.ndarray:
         """The ROE the GNC's mean-element model works with (here the plant's own state)."""
@@ -119,8 +130,8 @@ class TruthPlant:
 
     kind = "truth"
 
-    def __init__(self, chief: ChiefOrbit, roe0: np.ndarray, ballistic: tuple[float, float], j2: bool = True,
-                 drag: bool = True, chunk_s: float = 600.0, step_s: float = 10.0):
+    def __init__(self, chief: ChiefOrbit, roe0: np.ndarray, ballistic: tuple[float, ...], j2: bool = True,
+                 drag: bool = True, chunk_s: float = 3600.0, step_s: float = 10.0):
         from .elements import nonsingular_from_roe, nonsingular_to_state
         from .meanosc import mean_to_osc
         mean = np.array([chief.as_array(), nonsingular_from_roe(chief.as_array(), np.asarray(roe0, float))])
@@ -132,23 +143,43 @@ class TruthPlant:
         self.j2 = j2
         e = chief.eccentricity
         self.da_rate = differential_drag_rate(chief.a_m, chief.i_rad, ballistic[0], ballistic[1], e) if drag else 0.0
-        self.chunks: list[tuple[float, np.ndarray]] = []  # (t_start, states (K, 2, 6) at 1 s)
+        self.chunks: list[_Chunk] = []
+        self._starts: list[float] = []
         self._mean_cache: tuple[float, np.ndarray, np.ndarray] | None = None
         self._start(0.0, np.array([c0, d0]))
 
     def _start(self, t0: float, states: np.ndarray) -> None:
-        traj = propagate(states, self.ballistic, self.chunk_s, step_s=self.step_s, force=self.force,
-                         output_step_s=1.0)
-        self.chunks.append((t0, traj.states))
+        """Integrate from t0 to the next absolute chunk boundary on the absolute step_s node grid
+        (after an impulse off the grid: first one partial RK4 step to the grid)."""
+        grid = self.step_s
+        t_grid = math.ceil(t0 / grid - 1e-9) * grid
+        if t_grid - t0 > 1e-9:
+            nodes = propagate(states, self.ballistic, t_grid - t0, step_s=grid, force=self.force).states
+            self._append(_Chunk(t0, t_grid - t0, nodes))
+            states, t0 = nodes[-1], t_grid
+        end = (math.floor(t0 / self.chunk_s + 1e-9) + 1) * self.chunk_s
+        self._append(_Chunk(t0, grid, propagate(states, self.ballistic, end - t0, step_s=grid,
+                                                force=self.force).states))
+
+    def _append(self, chunk: _Chunk) -> None:
+        self.chunks.append(chunk)
+        self._starts.append(chunk.t0)
+
+    def _chunk(self, t: float) -> _Chunk:
+        while t > self.chunks[-1].t_end:  # exhausted: continue from the last node
+            last = self.chunks[-1]
+            self._start(last.t_end, last.nodes[-1])
+        return self.chunks[bisect.bisect_right(self._starts, t + 1e-9) - 1]
 
     def states(self, t: float) -> np.ndarray:
-        t0, s = self.chunks[-1]
-        k = int(round(t - t0))
-        while k >= len(s) - 1:  # chunk exhausted: continue from its last sample
-            self._start(t0 + len(s) - 1, s[-1])
-            t0, s = self.chunks[-1]
-            k = int(round(t - t0))
-        return s[k]
+        """Both spacecraft's ECI states (2, 6) at t: an integrator node, or the quintic Hermite
+        interpolation between the two around t (truth.propagate's dense output)."""
+        c = self._chunk(t)
+        x = (t - c.t0) / c.h
+        k = int(round(x))
+        if abs(x - k) < 1e-9:
+            return c.nodes[k]
+        return c.dense(np.array([t]), self.ballistic, self.force)[0]
 
     def roe(self, t: float) -> np.ndarray:
         """Osculating ROE (truth)."""
@@ -156,12 +187,20 @@ class TruthPlant:
         return roe_from_states(s[0], s[1])
 
     def _mean(self, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """(mean chief elements, mean ROE) at t of the truth states (cached for the last t)."""
+        """(mean chief elements, mean ROE) at t of the truth states (cached for the last t).
+
+        At an integrator node (every query of the engine: navigation slots are on the node
+        grid) the mean elements of all the chunk's nodes are computed at once, vectorised."""
         if self._mean_cache is None or self._mean_cache[0] != t:
             from .elements import roe_from_nonsingular
-            from .meanosc import osc_to_mean
-            osc = state_to_nonsingular(self.states(t))
-            mean = osc_to_mean(osc) if self.j2 else osc
+            c = self._chunk(t)
+            x = (t - c.t0) / c.h
+            k = int(round(x))
+            if abs(x - k) < 1e-9:
+                mean = c.mean(self.j2)[k]
+            else:
+                osc = state_to_nonsingular(self.states(t))
+                mean = _osc_to_mean(osc) if self.j2 else osc
             self._mean_cache = (t, mean[0], roe_from_nonsingular(mean[0], mean[1]))
         return self._mean_cache[1], self._mean_cache[2]
 
@@ -183,21 +222,26 @@ class TruthPlant:
     def impulse(self, t: float, spacecraft: int, dv_rtn: np.ndarray) -> None:
         s = self.states(t).copy()
         s[spacecraft] = apply_impulse_rtn(s[spacecraft], np.asarray(dv_rtn, float))
-        t0, old = self.chunks[-1]
-        self.chunks[-1] = (t0, old[: int(round(t - t0))])  # keep samples strictly before t
+        self.chunks[-1].t_end = t  # its nodes after t stay only for interpolating just before t
         self._mean_cache = None
         self._start(t, s)
 
     def history(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         times = np.asarray(times, float)
-        starts = np.array([c[0] for c in self.chunks])
-        which = np.searchsorted(starts, times, side="right") - 1
+        if times.size:
+            self._chunk(float(times.max()))
+        starts = np.array(self._starts)
+        which = np.searchsorted(starts, times + 1e-9, side="right") - 1
         pairs = np.empty((times.size, 2, 6))
-        for k, (t0, s) in enumerate(self.chunks):
+        for k, c in enumerate(self.chunks):
             sel = np.flatnonzero(which == k)
             if sel.size:
-                idx = np.clip(np.round(times[sel] - t0).astype(int), 0, len(s) - 1)
-                pairs[sel] = s[idx]
+                x = (times[sel] - c.t0) / c.h
+                idx = np.round(x).astype(int)
+                on = np.abs(x - idx) < 1e-9
+                pairs[sel[on]] = c.nodes[idx[on]]
+                if not on.all():
+                    pairs[sel[~on]] = c.dense(times[sel[~on]], self.ballistic, self.force)
         if not self.j2:
             return eci_to_rtn(pairs[:, 0], pairs[:, 1]), roe_from_states(pairs[:, 0], pairs[:, 1])
         from .meanosc import mean_roe_of_states
@@ -205,7 +249,37 @@ class TruthPlant:
         return eci_to_rtn(pairs[:, 0], pairs[:, 1]), mean_roe_of_states(pairs[:, 0], pairs[:, 1])[1]
 
 
-def make_plant(kind: str, chief: ChiefOrbit, roe0: np.ndarray, ballistic: tuple[float, float],
+def _osc_to_mean(osc: np.ndarray) -> np.ndarray:
+    from .meanosc import osc_to_mean
+    return osc_to_mean(osc)
+
+
+class _Chunk:
+    """One integration piece of the truth plant: RK4 nodes (K, 2, 6) from t0 every h seconds,
+    valid until t_end (an impulse cuts it); mean elements and accelerations computed lazily."""
+
+    def __init__(self, t0: float, h: float, nodes: np.ndarray):
+        self.t0, self.h, self.nodes = t0, h, nodes
+        self.t_end = t0 + h * (len(nodes) - 1)
+        self._mean: np.ndarray | None = None
+        self._acc: np.ndarray | None = None
+
+    def mean(self, j2: bool) -> np.ndarray:
+        if self._mean is None:
+            osc = state_to_nonsingular(self.nodes)
+            self._mean = _osc_to_mean(osc) if j2 else osc
+        return self._mean
+
+    def dense(self, t: np.ndarray, ballistic: np.ndarray, force: ForceModel) -> np.ndarray:
+        from .truth import _hermite_quintic, acceleration
+        if self._acc is None:
+            self._acc = acceleration(self.nodes, ballistic, force)
+        idx = np.clip(np.floor((t - self.t0) / self.h + 1e-9).astype(int), 0, len(self.nodes) - 2)
+        return _hermite_quintic(t, self.t0 + self.h * idx, self.h, self.nodes[idx], self.nodes[idx + 1],
+                                self._acc[idx], self._acc[idx + 1])
+
+
+def make_plant(kind: str, chief: ChiefOrbit, roe0: np.ndarray, ballistic: tuple[float, ...],
                j2: bool = True, drag: bool = True):
     if kind == "roe":
         return RoePlant(chief, roe0, ballistic, j2, drag)

@@ -94,38 +94,38 @@ class J2Factors:
         kappa = 0.75 * j2 * r_earth_m ** 2 * math.sqrt(mu) / (a_m ** 3.5 * eta ** 4)
         return cls(math.sqrt(mu / a_m ** 3), kappa, eta, math.cos(i_rad), math.sin(i_rad))
 
-    @property
+    @functools.cached_property
     def P(self) -> float:
         return 3.0 * self.cos_i ** 2 - 1.0
 
-    @property
+    @functools.cached_property
     def Q(self) -> float:
         return 5.0 * self.cos_i ** 2 - 1.0
 
-    @property
+    @functools.cached_property
     def S(self) -> float:
         return 2.0 * self.sin_i * self.cos_i
 
-    @property
+    @functools.cached_property
     def T(self) -> float:
         return self.sin_i ** 2
 
-    @property
+    @functools.cached_property
     def raan_rate(self) -> float:
         """Secular nodal rate dRAAN/dt = -2 kappa cos i = -3/2 n J2 (R/p)^2 cos i [rad/s]."""
         return -2.0 * self.kappa * self.cos_i
 
-    @property
+    @functools.cached_property
     def argp_rate(self) -> float:
         """Secular perigee rate d(omega)/dt = kappa (5 cos^2 i - 1) [rad/s]."""
         return self.kappa * self.Q
 
-    @property
+    @functools.cached_property
     def mean_anomaly_rate(self) -> float:
         """Secular dM/dt = n + kappa eta (3 cos^2 i - 1) [rad/s]."""
         return self.n + self.kappa * self.eta * self.P
 
-    @property
+    @functools.cached_property
     def arg_latitude_rate(self) -> float:
         """Secular du/dt = dM/dt + d(omega)/dt [rad/s]."""
         return self.mean_anomaly_rate + self.argp_rate
@@ -270,8 +270,12 @@ class RelativeOrbitModel:
         """The same model re-epoched dt_s later (the chief's mean elements carried forward)."""
         if dt_s == 0.0:
             return self
-        return RelativeOrbitModel(ChiefOrbit(*self.chief_at1(dt_s)), j2=self.j2, da_rate_per_s=self.da_rate_per_s,
-                                  chief_a_rate_m_s=self.chief_a_rate_m_s)
+        new = RelativeOrbitModel(ChiefOrbit(*self.chief_at1(dt_s)), j2=self.j2, da_rate_per_s=self.da_rate_per_s,
+                                 chief_a_rate_m_s=self.chief_a_rate_m_s)
+        if not self.chief_a_rate_m_s:
+            # a, |e| and i are the same (the e-vector only rotates): so are the J2 factors
+            new.__dict__["factors"] = self.factors
+        return new
 
     def chief_at(self, dt_s: np.ndarray | float) -> np.ndarray:
         """Mean chief nonsingular elements [K, 6] at epoch + dt_s."""
@@ -338,43 +342,54 @@ class RelativeOrbitModel:
         tau = np.atleast_1d(np.asarray(dt_s, dtype=float)).ravel()
         c, f = self.chief, self.factors
         u_rate = f.arg_latitude_rate if self.j2 else f.n
-        u = c.u_rad + u_rate * tau - 0.75 * f.n * (self.chief_a_rate_m_s / c.a_m) * tau * tau
-        a = c.a_m + self.chief_a_rate_m_s * tau
+        u = c.u_rad + u_rate * tau
+        if self.chief_a_rate_m_s:
+            u = u - (0.75 * f.n * self.chief_a_rate_m_s / c.a_m) * tau * tau
+            a: np.ndarray | float = c.a_m + self.chief_a_rate_m_s * tau
+        else:
+            a = c.a_m
         cu, su = np.cos(u), np.sin(u)
-        e = self._stm_entries(tau) if self.j2 else {(1, 0): -1.5 * f.n * tau}
-        zero = np.zeros_like(tau)
-
-        def g(i: int, j: int) -> np.ndarray | float:
-            return e.get((i, j), 1.0 if i == j else zero)
-
-        r = np.empty((tau.size, 6))
-        r[:, 0] = a * (1.0 - cu * g(2, 0) - su * g(3, 0))
-        r[:, 1] = 0.0
-        r[:, 2] = -a * (cu * g(2, 2) + su * g(3, 2))
-        r[:, 3] = -a * (cu * g(2, 3) + su * g(3, 3))
-        r[:, 4] = -a * (cu * g(2, 4) + su * g(3, 4))
-        r[:, 5] = 0.0
-        n = np.empty((tau.size, 6))
-        n[:, 0] = -a * cu * g(5, 0)
-        n[:, 1] = 0.0
-        n[:, 2] = -a * cu * g(5, 2)
-        n[:, 3] = -a * cu * g(5, 3)
-        n[:, 4] = a * (su - cu * g(5, 4))
-        n[:, 5] = -a * cu
+        acu, asu = a * cu, a * su
+        k = tau.size
+        r = np.zeros((k, 6))
+        n = np.zeros((k, 6))
+        n[:, 5] = -acu
+        if not self.j2:  # Keplerian: only dlambda drifts, which the RN rows do not see
+            r[:, 0] = a
+            r[:, 2] = -acu
+            r[:, 3] = -asu
+            n[:, 4] = asu
+        else:
+            # the STM rows 2, 3, 5 (Koenig et al. eq. A6; _stm_entries) with shared products
+            kap, big_g = f.kappa, 1.0 / f.eta ** 2
+            Q, S, T = f.Q, f.S, f.T
+            exi, eyi = c.e_x, c.e_y
+            rot = f.argp_rate * tau
+            cr, sr = np.cos(rot), np.sin(rot)
+            kt = kap * tau
+            kte = kt * (exi * sr + eyi * cr)            # kappa t eyf
+            ktx = kt * (exi * cr - eyi * sr)            # kappa t exf
+            c2, c3 = 4.0 * exi * big_g * Q, 4.0 * eyi * big_g * Q
+            # R row: a (e0 - cos u Phi_2 - sin u Phi_3)
+            r[:, 0] = a - 3.5 * Q * (acu * kte - asu * ktx)
+            r[:, 2] = -(acu * (cr - c2 * kte) + asu * (sr + c2 * ktx))
+            r[:, 3] = -(acu * (-sr - c3 * kte) + asu * (cr + c3 * ktx))
+            r[:, 4] = -5.0 * S * (acu * kte - asu * ktx)
+            # N row: a (sin u e4 - cos u Phi_5)
+            n[:, 0] = -(3.5 * S) * acu * kt
+            n[:, 2] = (4.0 * exi * big_g * S) * acu * kt
+            n[:, 3] = (4.0 * eyi * big_g * S) * acu * kt
+            n[:, 4] = asu - (2.0 * T) * acu * kt
         if self.da_rate_per_s == 0.0:
             return r, n, None
         # the RN position of the drag response (drag_response), per second of its rate
-        h = 0.5 * tau * tau * self.da_rate_per_s
-        d_r = a * tau * self.da_rate_per_s
-        d_n = zero
-        if self.j2:
-            rot = f.argp_rate * tau
-            cos_r, sin_r = np.cos(rot), np.sin(rot)
-            exf = c.e_x * cos_r - c.e_y * sin_r
-            eyf = c.e_x * sin_r + c.e_y * cos_r
-            k = 3.5 * f.kappa * h
-            d_r = d_r - a * k * f.Q * (cu * eyf - su * exf)
-            d_n = -a * cu * k * f.S
+        rate = self.da_rate_per_s
+        d_r = (a * rate) * tau
+        if not self.j2:
+            return r, n, np.stack([d_r, np.zeros_like(tau)])
+        h = (3.5 * f.kappa * rate * 0.5) * tau * tau
+        d_r = d_r - Q * h * (acu * (exi * sr + eyi * cr) - asu * (exi * cr - eyi * sr))
+        d_n = -S * h * acu
         return r, n, np.stack([d_r, d_n])
 
     def drag_response(self, dt_s: np.ndarray | float) -> np.ndarray:

@@ -140,11 +140,12 @@ def rn_margin(model: RelativeOrbitModel, roe0: np.ndarray, covariance0: np.ndarr
         r_r, r_n = r_r + drag[0], r_n + drag[1]
     sep = np.hypot(r_r, r_n)
     m_r, m_n = jp_r @ p0, jp_n @ p0
-    c = np.empty((tau.size, 2, 2))
-    c[:, 0, 0] = np.einsum("ki,ki->k", m_r, jp_r)
-    c[:, 1, 1] = np.einsum("ki,ki->k", m_n, jp_n)
-    c[:, 0, 1] = c[:, 1, 0] = np.einsum("ki,ki->k", m_r, jp_n)
-    sigma = np.sqrt(np.maximum(_lambda_max_2x2(c), 0.0))
+    cxx = np.einsum("ki,ki->k", m_r, jp_r)
+    cyy = np.einsum("ki,ki->k", m_n, jp_n)
+    cxy = np.einsum("ki,ki->k", m_r, jp_n)
+    # the larger eigenvalue of [[cxx, cxy], [cxy, cyy]] (_lambda_max_2x2)
+    lam = 0.5 * (cxx + cyy) + np.sqrt((0.5 * (cxx - cyy)) ** 2 + cxy * cxy)
+    sigma = np.sqrt(np.maximum(lam, 0.0))
     return sep, sigma
 
 
