@@ -25,7 +25,14 @@ most e_max (plus estimation error, cm) by construction.
   ``nis_threshold`` (chi-square: the 1e-6 upper quantile of the mean of ``window`` draws;
   the filter's design noise makes the mean NIS = dim in healthy runs): j does not
   move as broadcast (a thruster that fails while its commands are still sent);
-* the paper's own formation-break signal: i's centre cost (Eq. 13) above ``break_cost_m2``.
+* the paper's own formation-break signal: i's centre cost (Eq. 13) above ``break_cost_m2``
+  (default 4 N e_max^2: healthy members keep |e| <= e_max, so a healthy cost is <= N e_max^2).
+
+The margin ``factor`` = 1.1: a healthy member fires when *its own* estimate of its error
+reaches the ellipsoid, and the observers' local centres agree with its own to a few cm (the
+``max_centre_spread_m`` of identity-weighted runs: 6 cm for 8 members at 100 m), so 10% of a
+1 m ellipsoid is a margin of about twice that. The monitor is meant for identity weighting,
+where the local centres agree; with information weighting they differ by metres.
 
 Feeding the spec's FD/FR: :meth:`CorrectionMonitor.channels` gives, for an observer, the
 telemetry a spec's FD monitors read (the channel ``remote_maneuver_execution_ok`` of
@@ -47,12 +54,12 @@ import numpy as np
 
 @dataclass
 class MonitorConfig:
-    factor: float = 1.5
+    factor: float = 1.1
     grace_s: float = 600.0
     persistence_s: float = 120.0
     window: int = 10
     nis_threshold: float = 0.0  # 0: derived from the chi-square quantile (see chi2_mean_quantile)
-    break_cost_m2: float = 0.0  # 0: N * 9 |e_max|^2 (every member three ellipsoids out)
+    break_cost_m2: float = 0.0  # 0: 4 N min(e_max)^2 (every member two ellipsoid radii out)
 
 
 def chi2_mean_quantile(dof: int, window: int, tail: float = 1e-6) -> float:
@@ -89,7 +96,7 @@ class CorrectionMonitor:
         if not self.cfg.nis_threshold:
             self.cfg.nis_threshold = chi2_mean_quantile(self.dim, self.cfg.window)
         if not self.cfg.break_cost_m2:
-            self.cfg.break_cost_m2 = n * 9.0 * float(self.e_max @ self.e_max)
+            self.cfg.break_cost_m2 = 4.0 * n * float(self.e_max.min()) ** 2
 
     def maneuvers(self, t: float, thrusting: np.ndarray) -> None:
         """Members that broadcast a nonzero thrust in the step ending at t."""
