@@ -13,15 +13,17 @@
   shrinking phases, and targets a score as a side goal of finding failing examples.
 
 **The space** is the campaign's latent vector (model.py): every draw of a run is a coordinate
-u_i in [0, 1), so CMA-ES searches the unit cube under box bounds, and a point maps to a
-scenario exactly as a random run does (sampling.scenario). *Continuous* coordinates (uniform,
-loguniform, normal draws) are optimised. *Discrete* ones (fault kind and member choices,
-integer draws, whether an optional fault occurs, the simulation's noise seed) have no useful
-neighbourhood -- a step in u changes the kind or the seed entirely -- so they are held fixed
-within a CMA-ES restart and drawn anew per restart from the campaign's own random stream:
-restart r starts from run r's latent vector (continuous part as x0, discrete part fixed), which
-is also the first point uniform random sampling would draw. Restarts happen when CMA-ES stops
-(converged, or no progress for 12 generations); the budget is shared by all restarts.
+u_i in [0, 1), so a point maps to a scenario exactly as a random run does (sampling.scenario).
+*Continuous* coordinates (uniform, loguniform, normal draws: fault times and durations, outage
+windows, noise levels) are searched in the unit cube under box bounds. *Discrete* coordinates
+(fault kind and member choices, integer draws, whether an optional fault occurs) have no useful
+neighbourhood in u, so each is searched as an integer variable over its categories (the options
+of positive probability; CMA-ES's integer handling, ``integer_variables``, keeps their step size
+from collapsing below one category), and a category maps back to the middle of its u-interval.
+The simulation's noise seed is a nuisance, not a design variable (neighbouring seeds are
+unrelated noise): it is held fixed within a restart. Restart r starts from run r's latent vector
+-- the first point uniform random sampling would draw, with its seed -- and restarts happen when
+CMA-ES stops or makes no progress for 6 generations; the budget is shared by all restarts.
 
 The result is the best (lowest-objective) run seen, its latent vector and its record, saved as a
 replayable scenario (``worst.yaml``) with every evaluation in ``falsify.json``.
@@ -41,7 +43,7 @@ from . import executor as X
 from .outcome import objective as objective_of
 from .sampling import latent, scenario, scenario_yaml, values
 
-STALL_GENERATIONS = 12
+STALL_GENERATIONS = 6
 
 
 @dataclass
@@ -101,6 +103,8 @@ def search(campaign, objective: str, budget: int, workers: int | None = None, sc
         raise UsageError(f"--objective both_active_margin_s needs a spec with the [CONOPS] chief auto-switch "
                          f"({campaign.spec_dir} has none); use min_rn_separation_m")
     cont = [i for i, p in enumerate(campaign.params) if p.continuous]
+    disc = [(i, cells) for i, p in enumerate(campaign.params) if len(cells := _cells(p)) >= 2]
+    nc, nd = len(cont), len(disc)
     result = Result(objective)
     progress = progress_reporter(quiet)
     own = ex is None
@@ -109,32 +113,37 @@ def search(campaign, objective: str, budget: int, workers: int | None = None, sc
         restart = 0
         while result.evaluations < budget:
             base = latent(campaign, restart)
-            if not cont:  # nothing to optimise: the restarts are the campaign's own runs
+            if nc + nd == 0:  # nothing to search: the restarts are the campaign's own runs
                 recs = _evaluate(campaign, [base], result.evaluations, ex, objective)
                 _note(result, restart, [base], recs, objective)
                 restart += 1
                 continue
-            lam = popsize or (4 + int(3 * math.log(len(cont))))
-            opts = {"bounds": [0.0, 1.0], "popsize": lam, "seed": int(campaign.seed) + 1 + restart,
-                    "verbose": -9, "tolfun": 1e-9, "tolx": 1e-6}
-            es = cma.CMAEvolutionStrategy(list(base[cont]), 0.3, opts)
+            x0 = [float(base[i]) for i in cont] + [float(_cell_of(base[i], cells)) for i, cells in disc]
+            lam = popsize or (4 + int(3 * math.log(nc + nd)))
+            opts = {"bounds": [[0.0] * nc + [-0.49] * nd, [1.0] * nc + [len(c) - 0.51 for _, c in disc]],
+                    "popsize": lam, "seed": int(campaign.seed) + 1 + restart, "verbose": -9,
+                    "tolfun": 1e-9, "tolx": 1e-6}
+            if nd:
+                opts["CMA_stds"] = [1.0] * nc + [max(1.0, len(c) / 1.2) for _, c in disc]
+                opts["integer_variables"] = list(range(nc, nc + nd))
+            es = cma.CMAEvolutionStrategy(x0, 0.3, opts) if nc + nd > 1 else None
             best_here, stall = math.inf, 0
-            while result.evaluations < budget and not es.stop() and stall < STALL_GENERATIONS:
-                xs = es.ask()
-                xs = xs[: budget - result.evaluations]
-                points = []
-                for x in xs:
-                    u = base.copy()
-                    u[cont] = np.clip(np.asarray(x, float), 0.0, math.nextafter(1.0, 0.0))
-                    points.append(u)
+            while result.evaluations < budget and stall < STALL_GENERATIONS and not (es and es.stop()):
+                if es is not None:
+                    xs = es.ask()[: budget - result.evaluations]
+                else:  # one coordinate: CMA-ES needs two; a uniform line search instead
+                    scale = 1.0 if nc else float(len(disc[0][1]))
+                    xs = [np.array([r * scale - (0.0 if nc else 0.5)])
+                          for r in np.random.default_rng(restart).random(lam)][: budget - result.evaluations]
+                points = [_point(base, np.asarray(x, float), cont, disc) for x in xs]
                 recs = _evaluate(campaign, points, result.evaluations, ex, objective)
                 fs = _note(result, restart, points, recs, objective)
-                if len(xs) < lam:
+                if es is None or len(xs) < lam:
                     break
                 # -inf (a crash) and +inf (not applicable) are ranked as the extremes
                 es.tell(xs, [max(min(f, 1e12), -1e12) for f in fs])
                 gen_best = min(fs)
-                if gen_best < best_here - 1e-9:
+                if gen_best < best_here - 1e-3 * (1.0 + abs(best_here) if math.isfinite(best_here) else 0.0):
                     best_here, stall = gen_best, 0
                 else:
                     stall += 1
@@ -146,6 +155,38 @@ def search(campaign, objective: str, budget: int, workers: int | None = None, sc
         if own:
             ex.close()
     return result
+
+
+def _cells(p) -> list[tuple[float, float]]:
+    """The u-intervals of a discrete parameter's categories of positive probability."""
+    if p.kind == "choice":
+        edges = [0.0, *p.args[1]]
+        cells = list(zip(edges[:-1], edges[1:]))
+    elif p.kind == "integer":
+        n = p.args[1] - p.args[0] + 1
+        cells = [(j / n, (j + 1) / n) for j in range(n)]
+    elif p.kind == "occurs":
+        cells = [(0.0, p.args[0]), (p.args[0], 1.0)]
+    else:
+        return []
+    return [(a, b) for a, b in cells if b - a > 1e-12]
+
+
+def _cell_of(u: float, cells: list[tuple[float, float]]) -> int:
+    return next((k for k, (a, b) in enumerate(cells) if a <= u < b), len(cells) - 1)
+
+
+def _point(base: np.ndarray, x: np.ndarray, cont: list[int], disc: list) -> np.ndarray:
+    """The latent vector of a search point: continuous coordinates as they are, categories at the
+    middle of their u-interval, everything else (the noise seed) from the restart's base."""
+    u = base.copy()
+    top = math.nextafter(1.0, 0.0)
+    for j, i in enumerate(cont):
+        u[i] = min(max(float(x[j]), 0.0), top)
+    for j, (i, cells) in enumerate(disc):
+        k = min(max(int(round(float(x[len(cont) + j]))), 0), len(cells) - 1)
+        u[i] = 0.5 * (cells[k][0] + cells[k][1])
+    return u
 
 
 def _note(result: Result, restart: int, points, recs, objective: str) -> list[float]:
