@@ -35,7 +35,7 @@ from ..runtime.step import Runtime
 from ..spec import ir
 from . import gnc as G
 from . import meanings as _meanings
-from .link import Link, LinkConfig
+from .link import LINK_MISBEHAVIOUR, Link, LinkConfig
 from .plant import chief_from_config, make_plant
 from .scenario import Scenario
 
@@ -137,7 +137,8 @@ class Simulation:
         link = scenario.link
         outages = [(f_.at_s, f_.end_s) for f_ in scenario.faults if f_.what == "isl_outage"]
         self.link = Link(LinkConfig(float(link.get("latency_s", 1.0)), float(link.get("loss_probability", 0.0)),
-                                    outages), self.ids, rng, allowed=spec.link, tick_s=spec.fd_period_s)
+                                    outages, **{k: float(v) for k, v in link.items() if k in LINK_MISBEHAVIOUR}),
+                         self.ids, rng, allowed=spec.link, tick_s=spec.fd_period_s)
         self.rng = rng
         self.members: dict[str, MemberSim] = {}
         for m in self.ids:
@@ -428,7 +429,8 @@ class Simulation:
                          {m: ms.cams for m, ms in mem.items()}, float(both_active), float(both_active_auto),
                          float(both_man), role_switches, events,
                          {"sent": dict(self.link.sent), "delivered": dict(self.link.delivered),
-                          "lost": dict(self.link.lost)},
+                          "lost": dict(self.link.lost), "duplicated": dict(self.link.duplicated),
+                          "reordered": dict(self.link.reordered)},
                          {m: ms.risk.evaluations for m, ms in mem.items()}, time.perf_counter() - wall0,
                          self.a, plant.mean_roe(float(n_steps)), self.period,
                          final_model=plant.model_at(float(n_steps)), l2_rows=l2_rows)

@@ -10,12 +10,26 @@ radio off).
 
 The spec's ``link`` (assumptions.yaml: capacity, drop, delay, duplicate, reorder) bounds what
 this link may do to role messages (role-switch commands, delegating shutdown notices, role-switch
-flags), as it bounds the formation model's channel. This link never duplicates or reorders (a
-FIFO with one latency). At most ``capacity`` role messages are in flight per direction; one more
-is lost. A link that may not drop keeps a message it cannot deliver (random loss, an outage, a
-dead radio) queued until it can, when it may delay; a link that may neither drop nor delay
-refuses a configuration with losses or outages. A link that may not delay refuses a latency of
-more than one tick (``delay_s``).
+flags), as it bounds the formation model's channel. At most ``capacity`` role messages are in
+flight per direction; one more is lost (a duplicate that would exceed it is not made). A link
+that may not drop keeps a message it cannot deliver (random loss, an outage, a dead radio)
+queued until it can, when it may delay; a link that may neither drop nor delay refuses a
+configuration with losses or outages. A link that may not delay refuses a latency of more than
+one tick (``delay_s``).
+
+Seeded misbehaviour, each only where the spec allows it (else :class:`LinkConfigError`; a
+scenario gets the same refusal located at its ``link:`` key, scenario.py):
+
+* ``duplicate_probability``: a delivered message is also delivered again 1 to
+  ``duplicate_lag_s`` ticks later (``duplicate``);
+* ``reorder_probability``: a message is held back 1 to ``reorder_lag_s`` ticks beyond the
+  latency, so messages sent after it overtake it (``reorder``; holding it is a ``delay``).
+
+All draws come from the simulation's seeded random stream, in sending order, so a scenario's
+misbehaviour is reproducible. Each direction's queue is kept ordered by delivery time (ties in
+sending order). What the receiver makes of an old or repeated message is the runtime's
+business: the telemetry database ignores content older than what it has (sequence numbers),
+and role-switch commands carry epochs.
 """
 from __future__ import annotations
 
@@ -42,6 +56,32 @@ class LinkConfig:
     latency_s: float = 1.0
     loss_probability: float = 0.0
     outages: list = field(default_factory=list)  # [(start_s, end_s)]
+    duplicate_probability: float = 0.0
+    duplicate_lag_s: float = 3.0
+    reorder_probability: float = 0.0
+    reorder_lag_s: float = 3.0
+
+
+#: The scenario ``link:`` keys of the seeded misbehaviour (LinkConfig fields of the same name).
+LINK_MISBEHAVIOUR = ("duplicate_probability", "duplicate_lag_s", "reorder_probability", "reorder_lag_s")
+
+
+def refusals(config: LinkConfig, allowed: ir.Link, tick_s: float = 1.0) -> list[tuple[str, str]]:
+    """(setting, reason) for each misbehaviour ``config`` asks of a link the spec does not allow."""
+    out = []
+    if not allowed.delay and config.latency_s > tick_s + 1e-9:
+        out.append(("latency_s", f"latency {config.latency_s} s is a delay beyond one {tick_s} s tick, "
+                    "and the spec's link may not delay (assumptions.yaml link.delay)"))
+    if not (allowed.drop or allowed.delay) and (config.loss_probability > 0 or config.outages):
+        out.append(("loss_probability", "losses and outages need a link that may drop or delay; the spec's "
+                    "link may do neither (assumptions.yaml link)"))
+    if config.duplicate_probability > 0 and not allowed.duplicate:
+        out.append(("duplicate_probability", "the spec's link may not duplicate (assumptions.yaml "
+                    "link.duplicate)"))
+    if config.reorder_probability > 0 and not (allowed.reorder and allowed.delay):
+        out.append(("reorder_probability", "reordering holds a message back: the spec's link must allow "
+                    "reorder and delay (assumptions.yaml link)"))
+    return out
 
 
 class Link:
@@ -49,12 +89,9 @@ class Link:
                  allowed: ir.Link | None = None, tick_s: float = 1.0):
         self.c = config
         self.allowed = allowed = allowed if allowed is not None else ir.Link()
-        if not allowed.delay and config.latency_s > tick_s + 1e-9:
-            raise LinkConfigError(f"latency {config.latency_s} s is a delay beyond one {tick_s} s tick, "
-                                  "and the spec's link may not delay (assumptions.yaml link.delay)")
-        if not (allowed.drop or allowed.delay) and (config.loss_probability > 0 or config.outages):
-            raise LinkConfigError("losses and outages need a link that may drop or delay; the spec's "
-                                  "link may do neither (assumptions.yaml link)")
+        bad = refusals(config, allowed, tick_s)
+        if bad:
+            raise LinkConfigError(bad[0][1])
         self.rng = rng
         self.queues: dict[str, deque] = {m: deque() for m in members}  # keyed by receiver
         self.delay = max(1, int(math.ceil(config.latency_s - 1e-9)))
@@ -62,12 +99,26 @@ class Link:
         self.sent = {m: 0 for m in members}
         self.delivered = {m: 0 for m in members}
         self.lost = {m: 0 for m in members}
+        self.duplicated = {m: 0 for m in members}  # by sender
+        self.reordered = {m: 0 for m in members}   # by sender: held back behind later messages
+
+    @staticmethod
+    def _put(q: deque, due: float, message) -> None:
+        """Insert keeping q ordered by delivery time (stable: ties stay in sending order)."""
+        i = len(q)
+        while i > 0 and q[i - 1][0] > due:
+            i -= 1
+        q.insert(i, (due, message))
+
+    def _lag(self, max_s: float) -> int:
+        return int(self.rng.integers(1, max(1, int(round(max_s))) + 1))
 
     @property
     def predictable(self) -> bool:
         """No random misbehaviour: what the link does follows from the schedule alone (event
         stepping may then fast-forward the periodic traffic, events.py)."""
-        return self.c.loss_probability == 0.0
+        c = self.c
+        return c.loss_probability == 0.0 and c.duplicate_probability == 0.0 and c.reorder_probability == 0.0
 
     def out(self, t: float) -> bool:
         for a, b in self.outages:
@@ -91,11 +142,20 @@ class Link:
                 continue
             if blocked or (self.c.loss_probability > 0 and self.rng.random() < self.c.loss_probability):
                 if keep:
-                    q.append((t + 2 * self.delay, m))  # delivered late, not lost
+                    self._put(q, t + 2 * self.delay, m)  # delivered late, not lost
                     continue
                 self.lost[sender] += 1
                 continue
-            q.append((t + self.delay, m))
+            due = t + self.delay
+            if self.c.reorder_probability > 0 and self.rng.random() < self.c.reorder_probability:
+                due += self._lag(self.c.reorder_lag_s)
+                self.reordered[sender] += 1
+            self._put(q, due, m)
+            if self.c.duplicate_probability > 0 and self.rng.random() < self.c.duplicate_probability:
+                if role and sum(_is_role(x) for _, x in q) >= self.allowed.capacity:
+                    continue  # the copy would exceed the role-message capacity: not made
+                self._put(q, due + self._lag(self.c.duplicate_lag_s), m)
+                self.duplicated[sender] += 1
 
     def receive(self, t: float, receiver: str, radio_ok: bool) -> list:
         q = self.queues[receiver]

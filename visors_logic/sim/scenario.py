@@ -106,7 +106,11 @@ SCHEMA: dict[str, Any] = {
                                   "buffer_s": {"type": "number", "minimum": 0}}},
         "link": {"type": "object", "additionalProperties": False,
                  "properties": {"latency_s": {"type": "number", "minimum": 0},
-                                "loss_probability": {"type": "number", "minimum": 0, "maximum": 1}}},
+                                "loss_probability": {"type": "number", "minimum": 0, "maximum": 1},
+                                "duplicate_probability": {"type": "number", "minimum": 0, "maximum": 1},
+                                "duplicate_lag_s": {"type": "number", "minimum": 1, "maximum": 600},
+                                "reorder_probability": {"type": "number", "minimum": 0, "maximum": 1},
+                                "reorder_lag_s": {"type": "number", "minimum": 1, "maximum": 600}}},
         "gnc": {"type": "object", "additionalProperties": False,
                 "properties": {k: _num for k in (
                     "transfer_orbits", "science_orbits", "lead_s", "standby_deadband_m", "science_deadband_m",
@@ -339,12 +343,28 @@ def load_scenario(path: str | Path, spec=None) -> Scenario:
     if "delta_v_budget" in exp and "delta_v_max_mm_s" in exp:
         out.error(data["expect"].key_at("delta_v_max_mm_s"), "give either delta_v_budget or delta_v_max_mm_s",
                   "keep one of the two")
+    if spec is not None and "link" in data:
+        _check_link(data, sc, spec, out)
     if spec is not None:
         _check_names(data, spec, out)
         if not out:
             _check_initial_roles(data, spec, out)
     out.raise_if_any()
     return sc
+
+
+def _check_link(data: Node, sc: Scenario, spec, out: Collector) -> None:
+    """The link misbehaviour a scenario asks for must be one the spec's link allows."""
+    from .link import LINK_MISBEHAVIOUR, LinkConfig, refusals
+
+    link = sc.link
+    outages = [(f.at_s, f.end_s) for f in sc.faults if f.what == "isl_outage"]
+    config = LinkConfig(float(link.get("latency_s", 1.0)), float(link.get("loss_probability", 0.0)), outages,
+                        **{k: float(v) for k, v in link.items() if k in LINK_MISBEHAVIOUR})
+    node = data["link"]
+    for key, reason in refusals(config, spec.link, spec.fd_period_s):
+        out.error(node.key_at(key) if key in node else node.loc, reason,
+                  f"remove link.{key}, or allow it in the spec's assumptions.yaml link section")
 
 
 def _check_initial_roles(data: Node, spec, out: Collector) -> None:
