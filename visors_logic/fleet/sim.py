@@ -172,8 +172,26 @@ def _schedules(cfg: FleetConfig, refs: np.ndarray, a: np.ndarray, q: np.ndarray,
     return out
 
 
+def _one_blas_thread():
+    """A context that keeps BLAS single-threaded (threadpoolctl, the ``fleet`` extra), else a
+    no-op. The loop's matrices are small (6(N-1) <= 90 square): multi-threaded BLAS only adds
+    synchronisation, and on a loaded 2-core machine it made a 90 x 90 filter update 27 times
+    slower (22.9 ms against 0.84 ms, benchmarks/bench_fleet.py)."""
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # pragma: no cover - the extra is not installed
+        import contextlib
+        return contextlib.nullcontext()
+    return threadpool_limits(limits=1, user_api="blas")
+
+
 def run(cfg: FleetConfig, progress=None) -> FleetResult:
     """Simulate ``cfg``; ``progress(fraction)`` is called now and then."""
+    with _one_blas_thread():
+        return _run(cfg, progress)
+
+
+def _run(cfg: FleetConfig, progress=None) -> FleetResult:
     wall0 = time.perf_counter()
     n, dim = cfg.n, cfg.dim
     s = 2 * dim

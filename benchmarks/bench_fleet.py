@@ -1,0 +1,103 @@
+"""Cost of the seed-002 fleet closed loop (issue 12 item 6): seconds per simulated hour.
+
+Run:  python benchmarks/bench_fleet.py [--quick] [--out benchmarks/results/fleet.json]
+
+For N = 2, 4, 8, 16 spacecraft in 3D about Sun-Earth/Moon L2 (CRTBP truth, Eq. 1 at order 6,
+1 s RK4 ticks, 0.25 Hz AFF, every member's EIF, centre, controller and monitor in the loop,
+round-robin schedules), the wall time of one simulated hour (``--quick``: a tenth of an hour,
+scaled), and as the baseline measured in the same run the bare truth propagation of the same
+N bodies over the same hour (the RK4 of Eq. 1 alone). ``ratio`` = closed loop / baseline.
+Also the cost of one filter update per member (predict, Eqs. 9-10, and one measurement,
+Eqs. 11-12) of the single-member :class:`InformationFilter`, against N, and the wall time of
+the optimal {T, N} schedule search of one member (N = 8, 2D).
+
+The machine is shared: compare ratios within one run, not seconds across runs.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from visors_logic.fleet import aff, relative  # noqa: E402
+from visors_logic.fleet.crtbp import Lissajous, Propagator  # noqa: E402
+from visors_logic.fleet.filter import InformationFilter  # noqa: E402
+from visors_logic.fleet.schedule import Problem, optimise  # noqa: E402
+from visors_logic.fleet.sim import FleetConfig, layout, run  # noqa: E402
+
+
+def bare_truth(n: int, seconds: float) -> float:
+    prop = Propagator()
+    r0, v0 = Lissajous().state(0.0)
+    r = r0 + layout(n, 3, 150.0, 1)
+    v = np.tile(v0, (n, 1))
+    extra = np.full((n, 3), 4e-7)
+    t0 = time.perf_counter()
+    for _ in range(int(seconds)):
+        r, v = prop.step(r, v, 1.0, extra)
+    return time.perf_counter() - t0
+
+
+def filter_update_us(n: int, reps: int = 200) -> float:
+    dim, n_remote = 3, n - 1
+    a, _ = relative.stacked(n_remote, dim, 4.0)
+    q = relative.process_cov(n_remote, dim, 4.0, 1.0, 4e-7)
+    r = aff.noise_cov(dim)
+    x0 = np.concatenate([np.r_[layout(n, 3, 150.0, 2)[j + 1] - layout(n, 3, 150.0, 2)[0], 0, 0, 0]
+                         for j in range(n_remote)])
+    p0 = np.kron(np.eye(n_remote), np.diag([0.05**2] * 3 + [1e-4**2] * 3))
+    f = InformationFilter(a, q, r, dim, x0, p0)
+    ctrl = np.zeros(len(x0))
+    t0 = time.perf_counter()
+    for k in range(reps):
+        f.predict(ctrl)
+        slot = k % n_remote
+        f.update(slot, aff.h(f.x[slot * 6:slot * 6 + 3]))
+    return (time.perf_counter() - t0) / reps * 1e6
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out", type=Path, default=None)
+    args = ap.parse_args()
+    seconds = 360.0 if args.quick else 3600.0
+    scale = 3600.0 / seconds
+    out: dict = {"simulated_s": seconds, "cases": []}
+    for n in (2, 4, 8, 16):
+        cfg = FleetConfig(n=n, dim=3, dynamics="crtbp", duration_s=seconds, architecture="switched",
+                          weighting="identity", schedule="round_robin", formation_radius_m=150.0, seed=n)
+        t0 = time.perf_counter()
+        res = run(cfg)
+        loop = (time.perf_counter() - t0) * scale
+        base = bare_truth(n, seconds) * scale
+        case = {"n": n, "closed_loop_s_per_sim_hour": round(loop, 3), "bare_truth_s_per_sim_hour": round(base, 3),
+                "ratio_closed_loop_vs_truth": round(loop / base, 2), "filter_update_us": round(filter_update_us(n), 1),
+                "rms_formation_error_m": round(res.rms_formation_error(), 3)}
+        out["cases"].append(case)
+        print(json.dumps(case), flush=True)
+    base_n = out["cases"][0]
+    for c in out["cases"]:
+        c["cost_vs_n2"] = round(c["closed_loop_s_per_sim_hour"] / base_n["closed_loop_s_per_sim_hour"], 2)
+    dim, n_remote = 2, 7
+    a, _ = relative.stacked(n_remote, dim, 4.0)
+    q = relative.process_cov(n_remote, dim, 4.0, 1.0, 4e-7)
+    refs = layout(8, 2, 100.0, 3)
+    prob = Problem.from_geometry(refs[1:] - refs[0], a, q, aff.noise_cov(dim), "identity")
+    t0 = time.perf_counter()
+    res_s = optimise(prob, 14, 1, restarts=0)
+    out["schedule_search_n8_T14_s"] = round(time.perf_counter() - t0, 2)
+    out["schedule_search_evaluations"] = res_s.evaluations
+    print(json.dumps({k: v for k, v in out.items() if k != "cases"}))
+    if args.out:
+        args.out.write_text(json.dumps(out, indent=2) + "\n", encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()
