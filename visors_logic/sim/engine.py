@@ -35,6 +35,7 @@ from ..runtime.step import Runtime
 from ..spec import ir
 from . import gnc as G
 from . import meanings as _meanings
+from .interfaces import Dynamics, NavigationFactory, NavigationFilter, TelemetrySource, builtin_navigation
 from .link import LINK_MISBEHAVIOUR, Link, LinkConfig
 from .plant import chief_from_config, make_plant
 from .scenario import Scenario
@@ -51,7 +52,7 @@ DEFAULT_TIMERS_S = {"hold_s": 60.0, "buffer_s": 300.0}
 class MemberSim:
     id: str
     agent: Agent
-    nav: G.Navigation
+    nav: NavigationFilter
     risk: G.CollisionRiskService
     guidance: G.Guidance
     faults: dict = field(default_factory=dict)      # active fault kind -> Fault
@@ -101,9 +102,19 @@ class SimResult:
 
 
 class Simulation:
+    """The closed loop of one scenario. ``plant``, ``navigation`` and ``telemetry`` replace the
+    built-in dynamics, navigation filter and telemetry derivation with the user's own
+    (interfaces.py: Dynamics, NavigationFactory, TelemetrySource); None: the built-ins (the
+    scenario's ``dynamics:`` plant, gnc.Navigation, :meth:`fault_telemetry`)."""
+
     def __init__(self, scenario: Scenario, spec: ir.Spec, runtime: Runtime | None = None,
-                 event_stepping: bool = True):
+                 event_stepping: bool = True, plant: Dynamics | None = None,
+                 navigation: NavigationFactory | None = None, telemetry: TelemetrySource | None = None):
+        if plant is not None:
+            import dataclasses
+            scenario = dataclasses.replace(scenario, dynamics=str(getattr(plant, "kind", "user")))
         self.sc = scenario
+        self.telemetry: TelemetrySource = telemetry if telemetry is not None else Simulation.fault_telemetry
         self.meanings = _meanings.of(spec)
         self.ids = self.meanings.members
         self.event_stepping = event_stepping
@@ -120,8 +131,8 @@ class Simulation:
         kind = form.get("relative_orbit", "standby")
         roe0 = np.asarray(form["roe_m"], float) / a if kind == "custom" else self.targets[kind]
         j2, drag = bool(orbit.get("j2", True)), bool(orbit.get("drag", True))
-        self.plant = make_plant(scenario.dynamics, self.chief, roe0,
-                                tuple(float(scenario.ballistic[m]) for m in self.ids), j2, drag)
+        self.plant: Dynamics = plant if plant is not None else make_plant(
+            scenario.dynamics, self.chief, roe0, tuple(float(scenario.ballistic[m]) for m in self.ids), j2, drag)
         model = self.plant.model_at(0.0)
         f = model.factors
         self.period = 2 * math.pi / (f.arg_latitude_rate if j2 else f.n)
@@ -143,8 +154,8 @@ class Simulation:
         self.members: dict[str, MemberSim] = {}
         for m in self.ids:
             agent = Agent(self.rt, m, state=self._initial_state(scenario.spacecraft[m]))
-            nav = G.Navigation(ncfg, a, np.random.default_rng(rng.integers(1 << 32)), self.plant.mean_roe(0.0),
-                               self.plant.model_at(0.0))
+            nav = (navigation or builtin_navigation)(m, ncfg, a, np.random.default_rng(rng.integers(1 << 32)),
+                                                     self.plant.mean_roe(0.0), self.plant.model_at(0.0))
             self.members[m] = MemberSim(m, agent, nav,
                                         G.CollisionRiskService(rcfg), G.Guidance(gcfg, self._sign(m)))
         self.sub = {s: i for i, s in enumerate(self.rt.subsystems)}
@@ -201,7 +212,13 @@ class Simulation:
         return changed
 
     def _telemetry_values(self, ms: MemberSim, t: float) -> dict:
-        """Every simulated telemetry channel of a member at t (pure: no side effect)."""
+        """Every simulated telemetry channel of a member at t (pure: no side effect), from the
+        telemetry source (interfaces.TelemetrySource; default fault_telemetry)."""
+        return dict(self.telemetry(self, ms, t))
+
+    def fault_telemetry(self, ms: MemberSim, t: float) -> dict:
+        """The built-in telemetry source: the channels derived from the injected faults, the
+        subsystems' power and the GNC-046 service (the scenario fault kinds, scenario.py)."""
         f = ms.faults
         st = ms.agent.state
         prop_on = self._on(st, self.meanings.prop_subsystem)

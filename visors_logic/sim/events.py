@@ -288,7 +288,7 @@ class EventStepper:
             soonest = revisit
             for ms in members:
                 nav = ms.nav
-                due_at = nav.t_meas + nav.c.meas_period_s
+                due_at = nav.t_meas + nav.meas_period_s
                 if "nav_diverged" not in ms.faults and (receives[ms.id] or due_at - ms.last_rx <= NAV_LINK_TIMEOUT_S):
                     soonest = min(soonest, due_at)
             if checking:

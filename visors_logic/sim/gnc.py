@@ -188,6 +188,10 @@ class Navigation:
         self.P = self.P + g @ np.diag(np.asarray(exec_sigma_m_s, float) ** 2) @ g.T
 
     # -- outputs
+    @property
+    def meas_period_s(self) -> float:
+        return self.c.meas_period_s
+
     def estimate(self, t: float) -> np.ndarray:
         self.predict(t)
         return self.x.copy()
