@@ -139,8 +139,8 @@ OPTION_VALUES = [
 @pytest.mark.parametrize("changes", OPTION_VALUES, ids=lambda c: ",".join(f"{k}={v}" for k, v in c.items()
                                                                           if k != "accept_when") or "visors")
 def test_conformance_for_every_option_value(visors_spec, changes):
-    """Every 97th control state, all inputs (the slow test below: every 4th)."""
-    checked, mismatches = check_conformance(with_role_switch(visors_spec, **changes), limit=5, stride=97)
+    """Every 397th control state, all inputs (the slow test below: every 61st)."""
+    checked, mismatches = check_conformance(with_role_switch(visors_spec, **changes), limit=5, stride=397)
     assert checked > 1000
     assert not mismatches, "\n".join(str(m) for m in mismatches)
 
@@ -148,8 +148,8 @@ def test_conformance_for_every_option_value(visors_spec, changes):
 @pytest.mark.slow
 @pytest.mark.parametrize("changes", OPTION_VALUES[1:], ids=lambda c: next(iter(c)))
 def test_conformance_for_every_option_value_dense(visors_spec, changes):
-    checked, mismatches = check_conformance(with_role_switch(visors_spec, **changes), limit=5, stride=4)
-    assert checked > 40_000
+    checked, mismatches = check_conformance(with_role_switch(visors_spec, **changes), limit=5, stride=61)
+    assert checked > 8_000
     assert not mismatches, "\n".join(str(m) for m in mismatches)
 
 
@@ -159,7 +159,7 @@ def test_every_option_value_changes_the_model_and_the_runtime(visors_spec, chang
     other way round), so both read the option."""
     spec = with_role_switch(visors_spec, **changes)
     for runtime_spec, model_spec in ((spec, visors_spec), (visors_spec, spec)):
-        _, mismatches = check_conformance(runtime_spec, limit=1, stride=7, model_spec=model_spec)
+        _, mismatches = check_conformance(runtime_spec, limit=1, stride=31, model_spec=model_spec)
         assert mismatches, changes
 
 

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import z3
 
 from ..verify.abstraction import is_role_command
-from ..verify.ops import _SORTS
+from ..semantics.ops import _SORTS
 from ..verify.pdr import input_terms, state_terms  # one flattening of a frame for every engine
 
 _PREFIX = "vl_"

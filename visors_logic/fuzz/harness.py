@@ -32,7 +32,6 @@ nothing in the runtime is changed.
 from __future__ import annotations
 
 import copy
-import inspect
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -155,32 +154,26 @@ class Link:
 # ---------------------------------------------------------------- instrumentation
 
 class Recorder:
-    """Wraps ``responder.decide`` and ``modes.fire`` of one Runtime instance to record calls."""
+    """The FR calls and mode edges of one Runtime's steps (its instrumentation, switched on).
+
+    ``decides``: [(arguments, Decision)]; ``fires``: [(arguments, (None, None, edge taken))]
+    with ``origin`` and ``trigger`` among the arguments."""
 
     def __init__(self, runtime: Runtime):
-        self.decides: list[tuple[dict, Any]] = []
-        self.fires: list[tuple[dict, Any]] = []
-        responder, modes = runtime.responder, runtime.modes
-        decide, fire = responder.decide, modes.fire
-        decide_sig, fire_sig = inspect.signature(decide), inspect.signature(fire)
+        self.runtime = runtime
+        runtime.recording = True
 
-        def recording_decide(*args, **kwargs):
-            result = decide(*args, **kwargs)
-            self.decides.append((dict(decide_sig.bind(*args, **kwargs).arguments), result))
-            return result
+    @property
+    def decides(self) -> list[tuple[dict, Any]]:
+        return self.runtime.recorded_decides
 
-        def recording_fire(*args, **kwargs):
-            result = fire(*args, **kwargs)
-            self.fires.append((dict(fire_sig.bind(*args, **kwargs).arguments), result))
-            return result
-
-        # Instrumentation: wrap the instances' bound methods (mypy forbids assigning to a method).
-        responder.decide = recording_decide  # type: ignore[method-assign]
-        modes.fire = recording_fire  # type: ignore[method-assign]
+    @property
+    def fires(self) -> list[tuple[dict, Any]]:
+        return [({"origin": origin, "trigger": t.trigger}, (None, None, t))
+                for origin, t in self.runtime.recorded_fires]
 
     def clear(self) -> None:
-        self.decides = []
-        self.fires = []
+        self.runtime.recorded_decides, self.runtime.recorded_fires = [], []
 
 
 # ---------------------------------------------------------------- one tick of one member

@@ -1,12 +1,23 @@
-"""Model = code: the encoded step, executed concretely, must equal ``Runtime.step``.
+"""Fast = reference: the runtime's concrete instantiation of the one step definition equals the
+instantiation with no shortcut at all, exhaustively over the finite control state.
 
-:func:`check_conformance` enumerates the finite control state of one member (bus, app, mode,
-role, regime, mode variables, and representative epoch/priority/counter values) and for every
-state every single input (each ground command, GNC event, bus event and warning, fresh and stale
-role messages, and fault responses for every L2 input combination and every L1/L3 status),
-runs both the runtime and :class:`~.encode.MemberEncoding` over :class:`~.ops.PyOps`, and reports
-every difference. Since the Z3 model is the same encoding over :class:`~.ops.Z3Ops`, this is the
-check that the proofs are about the code that runs.
+The runtime (:class:`~visors_logic.runtime.step.Runtime`) *is* the step definition
+(:class:`~visors_logic.semantics.member.MemberEncoding`) over concrete values, made fast by
+shortcuts: work under an already-decided condition is skipped, guards run as compiled Python,
+FR decisions are memoised, and the adapter converts states, inputs and outputs. The proofs use
+the same definition over Z3 terms, where nothing is skipped and guards go through the Z3
+interpreter. :func:`check_conformance` runs the runtime against ``MemberEncoding`` over
+``PyOps(reference=True)`` - every branch evaluated, guards through the interpreter the proofs
+use, every constant checked against its domain - so it is the concrete twin of the Z3 formula,
+differing only in the primitives (tests/verify/test_ops.py checks those against Z3 directly).
+
+It enumerates the finite control state of one member (bus, app, mode, role, regime, mode
+variables, and representative epoch/priority/counter values) and for every state every single
+input (each ground command, GNC event, bus event and warning, fresh and stale role messages,
+and fault responses for every L2 input combination and every L1/L3 status) and the combined
+inputs one step can carry (a ground command with each event, with a changed diagnosis and with a
+received message; an event with a changed diagnosis; a bus event with a command), and reports
+every difference.
 """
 from __future__ import annotations
 
@@ -17,10 +28,10 @@ from dataclasses import dataclass
 
 from ..runtime.messages import RoleSwitchCommand, RoleSwitchFlag
 from ..runtime.state import AgentState, GroundCommand, StepInputs
-from ..runtime.step import APP_STATUS, Runtime
+from ..runtime.step import Runtime
+from ..semantics.member import NONE, MemberEncoding, app_status
+from ..semantics.ops import PyOps
 from ..spec import ir
-from .encode import NONE, MemberEncoding
-from .ops import PyOps
 
 
 @dataclass(frozen=True)
@@ -95,9 +106,29 @@ def _inputs(spec: ir.Spec, enc: MemberEncoding) -> Iterator[tuple[StepInputs, di
         msg = RoleSwitchCommand("remote", 2)
         yield both(StepInputs(diag, diagnosis_changed=True, inbox=(msg,)), statuses=diag, changed=True,
                    inbox=[(True, 2, False)])
+    # Combined inputs in one step: a command with each event, with a fault, with a message.
+    faults = [d for d in _diagnoses(spec) if d != healthy][::5]
+    commands = [(name, GroundCommand.from_model_name(name, 2)) for name in enc.d.ground[1:]]
+    for name, cmd in commands:
+        for ev in enc.d.events[1:]:
+            yield both(StepInputs(healthy, ground=(cmd,), events=(ev,)), ground=name, ground_epoch=cmd.epoch,
+                       event=ev)
+        for diag in faults[:3]:
+            yield both(StepInputs(diag, diagnosis_changed=True, ground=(cmd,)), statuses=diag, changed=True,
+                       ground=name, ground_epoch=cmd.epoch)
+        msg = RoleSwitchCommand("remote", 2)
+        yield both(StepInputs(healthy, ground=(cmd,), inbox=(msg,)), ground=name, ground_epoch=cmd.epoch,
+                   inbox=[(True, 2, False)])
+        for bev in enc.d.bus_events[1:]:
+            yield both(StepInputs(healthy, ground=(cmd,), bus_event=bev), ground=name, ground_epoch=cmd.epoch,
+                       bus_event=bev)
+    for ev in enc.d.events[1:]:
+        for diag in faults:
+            yield both(StepInputs(diag, diagnosis_changed=True, events=(ev,)), statuses=diag, changed=True,
+                       event=ev)
     for diag in _diagnoses(spec):
         yield both(StepInputs(diag, diagnosis_changed=True), statuses=diag, changed=True)
-        if not diag[APP_STATUS]:
+        if not diag[app_status(spec)]:
             # FR does not run on an unchanged diagnosis, but the assert handler still does.
             yield both(StepInputs(diag), statuses=diag)
 
@@ -135,13 +166,13 @@ def with_role_switch(spec: ir.Spec, **changes) -> ir.Spec:
 
 def check_conformance(spec: ir.Spec, limit: int | None = None, stride: int = 1,
                       model_spec: ir.Spec | None = None) -> tuple[int, list[Mismatch]]:
-    """Compare runtime and encoding; returns (cases checked, mismatches).
+    """Compare the runtime with the reference instantiation; returns (cases checked, mismatches).
 
     ``stride`` > 1 checks every stride-th control state only (a quicker, partial check).
     ``model_spec`` builds the encoding from another spec (same domains): the tests use it to
     show that an option value changes behaviour in both."""
     runtime = Runtime(spec)
-    enc = MemberEncoding(model_spec or spec, PyOps())
+    enc = MemberEncoding(model_spec or spec, PyOps(reference=True))
     inputs = list(_inputs(spec, enc))
     # A member whose software is not running reacts only to the bus; one diagnosis and the
     # non-bus inputs are kept to show that everything else is ignored.

@@ -36,7 +36,7 @@ from ..spec import ir
 from .abstraction import Abstraction, Choice, RestrictedModel, is_role_command
 from .encode import NONE, MemberEncoding
 from .observe import Observer
-from .ops import _SORTS, PyOps
+from ..semantics.ops import _SORTS, PyOps
 
 Slot = tuple[bool, int, bool]
 
