@@ -23,7 +23,14 @@ pure follower of the remote estimates.
 ``weighting``: ``information`` (W_i = Y_i, the "weighted" cases of Fig. 7) or ``identity``
 (W_i = I with Q_i = q_i I, the "unweighted" cases; q_i = 1 makes W_i = I exactly, and the
 local centre is then the plain mean of the N members' offsets from their references).
-``mask`` restricts the remote terms to some members (zero weight on the others: the simple
+``information_decoupled`` (batched :func:`local_centres` only): W_i = Y_i without the entries
+that couple a position with a velocity. Finding (``tests/fleet/test_fig7.py``): with the full
+Y_i of Eq. 16 the closed loop of Section III.C diverges (8 spacecraft, 12 h: errors of km),
+because Y_i's position-velocity cross-information turns the spread of the remotes' *position*
+offsets (metres) into a centre *velocity* (cm/s) that every controller then matches; without
+the cross terms the formation holds, with a larger error than W_i = I (the paper's
+"trade off between the robustness of the information weighted virtual center versus the
+performance of the unweighted"). ``mask`` restricts the remote terms to some members (zero weight on the others: the simple
 leader-follower case, where a follower uses the leader only).
 
 For noiseless relative states every member's local centre, taken to inertial coordinates
@@ -116,6 +123,13 @@ def central_centre(states: np.ndarray, refs: np.ndarray, weights: np.ndarray | N
     return (weights[:, None] * dev).sum(axis=0) / weights.sum()
 
 
+def _decouple_mask(n_remote: int, s: int) -> np.ndarray:
+    """1 where an entry of Y couples two positions or two velocities, 0 where it couples a
+    position with a velocity."""
+    kind = np.tile(np.arange(s) >= s // 2, n_remote)
+    return (kind[:, None] == kind[None, :]).astype(float)
+
+
 def local_centres(x: np.ndarray, info: np.ndarray, r_local: np.ndarray, r_remote: np.ndarray,
                   weighting: str, q: np.ndarray, mask: np.ndarray | None = None) -> np.ndarray:
     """:func:`local_centre` for every member at once: ``x`` (N, n), ``info`` (N, n, n),
@@ -125,9 +139,11 @@ def local_centres(x: np.ndarray, info: np.ndarray, r_local: np.ndarray, r_remote
     dev = x.reshape(m, n_remote, s) - r_remote
     keep = np.ones((m, n_remote)) if mask is None else mask.astype(float)
     eye = np.eye(s)
-    if weighting == "information":
+    if weighting in ("information", "information_decoupled"):
         kk = np.repeat(keep, s, axis=1)
         w = info * kk[:, :, None] * kk[:, None, :]
+        if weighting == "information_decoupled":
+            w = w * _decouple_mask(n_remote, s)
         big_s = w.reshape(m, n_remote, s, n_remote, s).sum(axis=(1, 3))
         rhs = np.einsum("mij,mj->mi", w, dev.reshape(m, -1)).reshape(m, n_remote, s).sum(axis=1)
         finite_q = np.where(np.isinf(q), 0.0, q)

@@ -22,7 +22,8 @@ Keys (all but ``kind``, ``name``, ``duration_s``, ``spacecraft`` optional)::
     tick_s: 1
     aff: {period_s: 4, range_sigma_m: 0.02, angle_sigma_arcsec: 1, noiseless: false}
     controller: {e_max_m: 1.0}
-    architecture: {kind: switched | fixed | leader_follower, weighting: identity | information,
+    architecture: {kind: switched | fixed | leader_follower,
+                   weighting: identity | information | information_decoupled,
                    q: 1, schedule: optimal | round_robin, period: 7, dwell: 1, sensors: 2, leader: 0}
     formation: {radius_m: 100, positions_m: [[x, y], ...]}
     crtbp: {order: 6, lissajous_m: [1.0e8, 1.0e8]}
@@ -73,7 +74,7 @@ SCHEMA: dict[str, Any] = {
         "controller": {"type": "object", "additionalProperties": False, "properties": {"e_max_m": _pos}},
         "architecture": {"type": "object", "additionalProperties": False, "properties": {
             "kind": {"enum": ["switched", "fixed", "leader_follower"]},
-            "weighting": {"enum": ["identity", "information"]},
+            "weighting": {"enum": ["identity", "information", "information_decoupled"]},
             "q": _nonneg, "schedule": {"enum": ["optimal", "round_robin"]},
             "period": {"type": "integer", "minimum": 1, "maximum": 256},
             "dwell": {"type": "integer", "minimum": 1, "maximum": 256},

@@ -132,7 +132,7 @@ def utility(prob: Problem, covs: list[np.ndarray]) -> float:
     vals = []
     for p in covs:
         y = np.linalg.inv(p)
-        if prob.weighting == "information":
+        if prob.weighting.startswith("information"):
             vals.append((1 + prob.q_weight / n_remote) ** 2 * float(np.trace(lam_sum(y, n_remote, s))))
         else:
             vals.append(float(np.trace(y)))
