@@ -163,7 +163,8 @@ def test_a_declared_meaning_wins_over_an_id_that_is_the_word(tmp_path):
     edit(spec / "modes.yaml", "    meaning: escape  #", "    #")
     edit(spec / "modes.yaml", "    meaning: safe  #", "    meaning: escape  #")
     edit(spec / "modes.yaml", "    meaning: standby  #", "    meaning: safe  #")
-    edit(spec / "modes.yaml", "  - id: preliminary_operations\n", "  - id: preliminary_operations\n    meaning: standby\n")
+    edit(spec / "modes.yaml", "  - id: preliminary_operations\n",
+         "  - id: preliminary_operations\n    meaning: standby\n")
     f = load_spec(spec).facts
     assert f.mode["escape"] == "safe" and f.mode["safe"] == "standby"
     assert f.implicit == ()
@@ -194,3 +195,22 @@ def test_a_mirror_must_be_another_formation_status(tmp_path):
     spec = copy(tmp_path)
     edit(spec / "monitors.yaml", "mirror: fsw_app_remote}", "mirror: collision_risk}")
     assert "must be another formation status" in errors_of(spec)
+
+
+def test_reset_on_entry_names_any_mode_variable(tmp_path):
+    # [FM]: the power-cycle counters reset on entry to ground-controlled; the spec's DECISION
+    # resets its CAM flag there too - whatever the spec calls that variable.
+    spec = copy(tmp_path)
+    for name in ("modes.yaml", "regimes.yaml", "properties.yaml"):
+        path = spec / name
+        path.write_text(path.read_text().replace("cam_done", "cam_flown"))
+    loaded = load_spec(spec)
+    assert "cam_flown" in loaded.regime["ground_controlled"].reset_on_entry
+
+
+def test_reset_on_entry_of_an_unknown_name_is_a_located_error(tmp_path):
+    spec = copy(tmp_path)
+    edit(spec / "regimes.yaml", "reset_on_entry: [power_cycle_counters, cam_done, episode_priority]",
+         "reset_on_entry: [power_cycle_counters, cam_dne, episode_priority]")
+    text = errors_of(spec)
+    assert "resets 'cam_dne'" in text and f"{spec / 'regimes.yaml'}:" in text and "cam_done" in text

@@ -312,6 +312,19 @@ class _Builder:
         self.out = Collector()
         self.subsystems: tuple[ir.Subsystem, ...] = ()
 
+    def resets(self, doc: Node, variable_ids: list[str]) -> None:
+        """``reset_on_entry`` names the power-cycle counters, the episode priority or a mode
+        variable (the schema cannot know the spec's variables)."""
+        from .vocabulary import REGIME_RESETS
+        known = [*REGIME_RESETS, *variable_ids]
+        for r in doc["regimes"]:
+            items = r.get("reset_on_entry", Seq(r.loc))
+            for i, item in enumerate(items):
+                if item not in known:
+                    self.out.error(items.at(i), f"regime {r['id']!r} resets {item!r}, which is neither "
+                                   f"{' nor '.join(REGIME_RESETS)} nor a mode variable",
+                                   f"use one of {', '.join(known)}" + _suggest(item, known))
+
     def mirrors(self, items: Seq, statuses: dict[str, Node]) -> None:
         """``mirror:`` pairs two distinct formation statuses, consistently in both directions."""
         pair: dict[str, str] = {}
@@ -398,6 +411,7 @@ class _Builder:
         channels, statuses, monitors = self.monitors(self.docs["monitors"])
         status_ids = {s.id: s for s in statuses}
         variables = self.variables(modes_doc)
+        self.resets(self.docs["regimes"], [v.id for v in variables])
         guard_symbols = symbols_for(variables, role_ids, regime_ids, mode_ids, [s.id for s in statuses])
         role_switch = self.role_switch(self.docs["roles"], role_ids, regime_ids, guard_symbols)
         modes, triggers, transitions = self.modes(modes_doc, variables, regime_ids, guard_symbols)

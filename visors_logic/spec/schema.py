@@ -96,7 +96,8 @@ REGIMES = _file("regimes", {
         "allowed_roles": array({"type": "array", "items": ID, "minItems": 2, "maxItems": 2}, 1),
         "autonomous_transitions": {"type": "boolean"},
         "fault_response": {"type": "boolean"},
-        "reset_on_entry": array({"type": "string", "enum": ["power_cycle_counters", "cam_done", "episode_priority"]}),
+        "reset_on_entry": array({**ID, "description": "power_cycle_counters, episode_priority, or a mode "
+                                                   "variable (set back to its initial value)"}),
     }, ["id", "allowed_roles", "autonomous_transitions", "fault_response"]), 1),
     "initial": ID,
     "transitions": array(obj(TRANSITION_BASE, ["id", "from", "to", "trigger", "kind"])),

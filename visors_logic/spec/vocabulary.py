@@ -61,6 +61,9 @@ L1_ACTIONS = (NONE, "turn_off", "power_cycle")
 #: autonomous nominal to autonomous off-nominal).
 FAULT_RESPONSE_TRIGGER = "fault_response"
 
+#: What entering a regime may reset besides a mode variable (regimes.yaml ``reset_on_entry``).
+REGIME_RESETS = ("power_cycle_counters", "episode_priority")
+
 #: Mode meanings ([CONOPS] Mission Modes, Figure 7; [FM] Figure 8).
 MODE_MEANINGS = ("standby", "transfer", "science", "safe", "escape")
 #: Trigger meanings: the three firing mode responses, then the GNC events ([CONOPS]: the
