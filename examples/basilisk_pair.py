@@ -13,7 +13,11 @@ A fault is injected (``--fault``):
   L3 Escape Decision Logic; [CONOPS] GNC-046/047): the active member flies one CAM and goes Safe,
   the passive one goes Safe and never maneuvers;
 * ``isl_hw_active``: the active OSC's XLINK radio fails (overcurrent) at 1 h (FMECA scenario 4);
-* ``prop_hw_active``: the active OSC's propulsion overheats (60 C) at 1 h ([FM] Table 3).
+* ``prop_hw_active``: the active OSC's propulsion overheats (60 C) at 1 h ([FM] Table 3). The
+  temperature override stays after L1 turns the unit off (the sensor reads the hot unit), so the
+  OSC's maneuver execution stays failed and the role goes to the DSC; the built-in simulation's
+  ``prop_hw`` reads nominal once the unit is unpowered, where no role switch follows (its
+  scenario ``prop_hw_active`` reports that as a gap to review).
 
 Prints a JSON summary: per member the final role/mode/regime, the modes visited, the burns, and
 the formation's minimum separation (3-D and RN-plane) over the run. Usage::

@@ -317,7 +317,8 @@ class MemberLogic:
         st = self.agent.state
         return {"final": {"bus": st.bus, "app_running": st.app_running, "mode": st.mode, "role": st.role,
                           "regime": st.regime, "epoch": st.epoch},
-                "modes": [e.mode for e in self.timeline],
+                "modes": [e.mode for k, e in enumerate(self.timeline) if k == 0 or e.mode != self.timeline[k - 1].mode],
+                "roles": [e.role for k, e in enumerate(self.timeline) if k == 0 or e.role != self.timeline[k - 1].role],
                 "timeline": [{"t": e.t, "mode": e.mode, "role": e.role, "regime": e.regime,
                               "app_running": e.app_running} for e in self.timeline],
                 "burns": [{"t": b.t, "purpose": b.purpose, "dv_mm_s": round(b.dv_m_s * 1e3, 3),
