@@ -214,3 +214,12 @@ def test_reset_on_entry_of_an_unknown_name_is_a_located_error(tmp_path):
          "reset_on_entry: [power_cycle_counters, cam_dne, episode_priority]")
     text = errors_of(spec)
     assert "resets 'cam_dne'" in text and f"{spec / 'regimes.yaml'}:" in text and "cam_done" in text
+
+
+def test_the_transfer_target_variable_holds_mode_ids(tmp_path):
+    # [CONOPS]: a Transfer heads for Science, or back to Standby
+    assert dict(load_spec(VISORS).facts.variable) == {"transfer_target": "transfer_target"}
+    spec = copy(tmp_path)
+    edit(spec / "modes.yaml", "values: [science, standby], initial: science, meaning: transfer_target",
+         "values: [science, elsewhere], initial: science, meaning: transfer_target")
+    assert "its values must be mode ids" in errors_of(spec)

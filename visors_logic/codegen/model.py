@@ -408,7 +408,7 @@ _KNOWN = {
     # mirror: the remote's view of a formation status, read by verify (L2 congruence), not by the runtime
     "Status": {"id", "group", "polarity", "title", "subsystem", "error", "meaning", "mirror"},
     "Channel": {"id", "type", "unit", "source", "nominal", "title", "meaning"},
-    "Variable": {"id", "type", "initial"},
+    "Variable": {"id", "type", "initial", "meaning"},
     "Mode": {"id", "title", "nominal", "maneuvers", "meaning"},
     "Trigger": {"id", "source", "title", "meaning"},
 }

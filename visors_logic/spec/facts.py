@@ -38,7 +38,7 @@ def _frozen(d: dict[str, str]) -> Mapping[str, str]:
 class Implicit:
     """An id that has a meaning because its id is the meaning word (``check`` warns)."""
 
-    kind: str  # 'mode' | 'trigger' | 'mirror' (then ``meaning`` is the mirrored status)
+    kind: str  # 'mode' | 'trigger' | 'variable' | 'mirror' (then ``meaning`` is the mirrored status)
     id: str
     meaning: str
     loc: Location
@@ -58,6 +58,8 @@ class Facts:
     status: Mapping[str, str]
     #: channel meaning (since_remote, remote_shutdown, remote_planning, remote_execution) -> id
     channel: Mapping[str, str]
+    #: mode-variable meaning (transfer_target: the mode a Transfer heads for) -> variable id
+    variable: Mapping[str, str]
     #: the FSW app status the assert handler reads ([FM] Table 4 "FSW App Running (Local)");
     #: "" when the spec declares none (load_spec refuses such a spec)
     app_status: str
@@ -119,6 +121,7 @@ def derive(spec: Spec) -> Facts:
                           V.IMPLICIT["trigger"])
     statuses = by_meaning(spec.statuses, "status")
     channels = by_meaning(spec.channels, "channel")
+    variables = by_meaning(spec.variables, "variable", V.IMPLICIT["variable"])
     subsystems = by_meaning(spec.subsystems, "subsystem")
     nominal = next((t.source for t in spec.regime_transitions if t.trigger == V.FAULT_RESPONSE_TRIGGER),
                    None)
@@ -145,6 +148,7 @@ def derive(spec: Spec) -> Facts:
         gnc_event=_frozen({k: v for k, v in triggers.items() if k in V.GNC_EVENTS}),
         status=_frozen(statuses),
         channel=_frozen(channels),
+        variable=_frozen(variables),
         app_status=statuses.get("app", ""),
         link_subsystem=subsystems.get("link"),
         nominal_regime=nominal,

@@ -130,6 +130,7 @@ class Variable:
     type: Type
     initial: Value
     loc: Location = _loc()
+    meaning: str = ""  # one of vocabulary.VARIABLE_MEANINGS, or ""
 
 
 @dataclass(frozen=True)

@@ -172,7 +172,7 @@ MAX_L2_INPUTS = 16
 #: Where each kind of meaning is declared, for the fixes.
 _WHERE = {"mode": "modes.yaml modes", "trigger": "modes.yaml triggers (an on-board trigger)",
           "status": "monitors.yaml statuses", "channel": "monitors.yaml channels",
-          "subsystem": "monitors.yaml subsystems"}
+          "subsystem": "monitors.yaml subsystems", "variable": "modes.yaml variables"}
 _WHY = {
     "mode": "the proofs' properties, the fault responses and the simulation's GNC refer to it",
     "trigger": "the fault response fires it to execute that mode response",

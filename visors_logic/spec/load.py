@@ -556,7 +556,15 @@ class _Builder:
             if not ok:
                 self.out.error(v.at("initial"), f"initial value {v['initial']!r} is not a {t}",
                                "give an initial value of the variable's type")
-            out.append(ir.Variable(v["id"], t, v["initial"], v.loc))
+            out.append(ir.Variable(v["id"], t, v["initial"], v.loc, v.get("meaning", "")))
+        self.meanings(doc.get("variables", Seq(doc.loc)), "variable")
+        mode_ids = [m["id"] for m in doc["modes"]]
+        for v in doc.get("variables", ()):
+            if v.get("meaning") == "transfer_target" and (
+                    v["type"] != "enum" or any(x not in mode_ids for x in v.get("values", ()))):
+                self.out.error(v.at("meaning"), f"variable {v['id']!r} has meaning transfer_target, "
+                               "so its values must be mode ids (the mode a Transfer heads for)",
+                               "make it 'type: enum' with values among " + ", ".join(mode_ids))
         return tuple(out)
 
     def modes(self, doc: Node, variables, regime_ids, symbols):

@@ -114,6 +114,7 @@ MODES = _file("modes", {
         "type": {"type": "string", "enum": ["bool", "int", "enum"]},
         "values": ID_LIST,
         "initial": SCALAR,
+        "meaning": meaning(V.VARIABLE_MEANINGS, "mode variable"),
     }, ["id", "type", "initial"])),
     "triggers": array(obj({"id": ID, "source": {"type": "string", "enum": ["ground", "autonomous"]},
                            "title": TEXT, "meaning": meaning(V.TRIGGER_MEANINGS, "on-board trigger")},

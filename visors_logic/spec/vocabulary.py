@@ -26,10 +26,12 @@ subsystem ([FM]/[CONOPS] give the VISORS names; another mission names them its o
 * :data:`CHANNEL_MEANINGS` on channels (monitors.yaml): the channels the telemetry database
   fills from the link;
 * :data:`SUBSYSTEM_MEANINGS` on subsystems (monitors.yaml ``subsystems``): which subsystem is
-  the inter-satellite link.
+  the inter-satellite link;
+* :data:`VARIABLE_MEANINGS` on mode variables (modes.yaml ``variables``): which variable holds
+  the mode a Transfer heads for.
 
-DECISION (implicit meanings): a mode or trigger whose id *is* a meaning word (a mode ``safe``,
-a trigger ``cam_complete``) has that meaning without declaring it, so small specs written
+DECISION (implicit meanings): a mode, on-board trigger or mode variable whose id *is* a meaning
+word (a mode ``safe``, a trigger ``cam_complete``) has that meaning without declaring it, so small specs written
 before meanings existed keep working; ``visors-logic check`` warns about each one
 (:func:`visors_logic.spec.lint.implicit_meanings`) and ``check --strict`` refuses them. Every
 other meaning must be declared. The shipped specs declare all of theirs.
@@ -80,6 +82,9 @@ CHANNEL_MEANINGS = ("since_remote", "remote_shutdown", "remote_planning", "remot
 #: Subsystem meanings: ``link`` is the inter-satellite link (no state of health goes out while
 #: it is off).
 SUBSYSTEM_MEANINGS = ("link",)
+#: Mode-variable meanings: ``transfer_target`` is the enum variable naming the mode a Transfer
+#: heads for ([CONOPS]: Transfer goes to Science, or back to Standby); its values are mode ids.
+VARIABLE_MEANINGS = ("transfer_target",)
 
 #: The meanings an id may have implicitly (its id is the meaning word), by kind.
-IMPLICIT = {"mode": MODE_MEANINGS, "trigger": GNC_EVENTS}
+IMPLICIT = {"mode": MODE_MEANINGS, "trigger": GNC_EVENTS, "variable": VARIABLE_MEANINGS}

@@ -54,7 +54,8 @@ boot_default_after_commissioning: safe
 variables:
   # Which orbit a Transfer is heading for. [CONOPS]: Transfer is entered to go to Science, to
   # go back to Standby after the campaign, or on an early exit from Science.
-  - {id: transfer_target, type: enum, values: [science, standby], initial: science}
+  # `meaning: transfer_target` tells the simulation's GNC which variable names the target mode.
+  - {id: transfer_target, type: enum, values: [science, standby], initial: science, meaning: transfer_target}
   # A CAM has been flown in this off-nominal episode (reset on entry to ground_controlled,
   # regimes.yaml). Guards the single autonomous Escape per episode.
   - {id: cam_done, type: bool, initial: false}
