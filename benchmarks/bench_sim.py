@@ -1,16 +1,28 @@
-"""Benchmark: a 24 h two-agent closed loop (nominal campaign: standby, transfer, science, transfer
-back) with event stepping, against the same run ticked at 1 Hz and against a bare 1 s-step RK4 of
-the pair with J2 (+ drag), all in the same process so the ratios are immune to machine load
-drift; on the ROE plant and on the truth plant. Also: where the event-stepped time goes.
+"""Benchmark (ISSUE 10 Measures): a 24 h two-agent closed loop (the nominal campaign: standby,
+transfer, science, transfer back) with event stepping, against the same run ticked at 1 Hz and
+against a bare 1 s-step RK4 of one pair with J2 (+ drag), all in the same process; on the ROE
+plant and on the truth plant. Targets: ROE plant <= 1x the bare RK4, truth plant <= 2x.
 
-Run: .venv/bin/python benchmarks/bench_sim.py [--quick]
+Ratios are of CPU time (time.process_time), each the best of ``--repeat`` interleaved runs, so
+other processes on a shared machine move them little (wall time is printed too).
+
+Where the time goes (24 h, ROE plant; measured 2026-12-21 on the 2-core CI-like box, see the
+"by part" lines this prints): the agents tick 28 times in the whole day (the 1 Hz run: 172,802),
+so Agent.tick is ~0 %; what is left is the GNC the simulation flies for the agents:
+GNC-046's 24 h look-ahead (328 evaluations of a 2,881-point grid, ~35 %), the navigation
+Kalman filter (2,882 measurement updates, one a minute per member, ~25 %), the plant's
+queries for those measurements and the GNC models (~10 %), guidance re-plans and the event
+stepper's bookkeeping (~10 %). On the truth plant add the ECI RK4 (10 s nodes) and the
+osculating -> mean conversion of the nodes the filters measure (per chunk, vectorised), ~30 %.
+
+Run: .venv/bin/python benchmarks/bench_sim.py [--quick] [--repeat N]
 """
 from __future__ import annotations
 
 import argparse
-import cProfile
-import pstats
+import functools
 import time
+from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
@@ -28,58 +40,112 @@ DAY = 86400.0
 
 
 def closed_loop(spec, dynamics: str, event_stepping: bool, duration: float):
+    """(CPU s, wall s, simulation, result) of one run of the nominal campaign."""
     sc = load_scenario(ROOT / "scenarios/visors/nominal_campaign.yaml", spec)
     sc.duration_s, sc.dynamics = duration, dynamics
     sim = Simulation(sc, spec, event_stepping=event_stepping)
-    t0 = time.perf_counter()
+    c0, w0 = time.process_time(), time.perf_counter()
     result = sim.run()
-    return time.perf_counter() - t0, sim, result
+    return time.process_time() - c0, time.perf_counter() - w0, sim, result
 
 
-def bare_rk4(duration: float) -> float:
-    """One pair, RK4 at 1 s with J2 and drag, no output interpolation."""
+def bare_rk4(duration: float) -> tuple[float, float]:
+    """(CPU s, wall s): one pair, RK4 at 1 s with J2 and drag, no output interpolation."""
     c = chief_from_config(600e3, None)
     w = np.arctan2(c.e_y, c.e_x)
     chief = kepler_to_state(c.a_m, c.eccentricity, c.i_rad, c.raan_rad, w, c.u_rad - w)
     states = np.array([chief, deputy_state_from_roe(chief, G.standby_roe(c.a_m))])
-    t0 = time.perf_counter()
+    c0, w0 = time.process_time(), time.perf_counter()
     propagate(states, [0.0088, 0.0099], duration, step_s=1.0, force=ForceModel())
-    return time.perf_counter() - t0
+    return time.process_time() - c0, time.perf_counter() - w0
+
+
+def by_part(spec, dynamics: str, duration: float) -> tuple[float, dict[str, float]]:
+    """Wall time of one event-stepped run and of its main parts (outermost calls only)."""
+    from visors_logic.runtime import agent as agent_mod
+    from visors_logic.sim import engine as E
+    from visors_logic.sim import events as EV
+    from visors_logic.sim import plant as P
+
+    parts: dict[str, float] = defaultdict(float)
+    inside = [0]
+    patched = []
+
+    def wrap(owner, name: str, label: str) -> None:
+        f = getattr(owner, name)
+        patched.append((owner, name, f))
+
+        @functools.wraps(f)
+        def timed(*a, **k):
+            if inside[0]:
+                return f(*a, **k)
+            inside[0] += 1
+            t0 = time.perf_counter()
+            try:
+                return f(*a, **k)
+            finally:
+                parts[label] += time.perf_counter() - t0
+                inside[0] -= 1
+        setattr(owner, name, timed)
+
+    for owner, name, label in (
+            (G.CollisionRiskService, "evaluate", "GNC-046 evaluations"),
+            (G.Navigation, "update", "navigation measurement updates"),
+            (P.RoePlant, "mean_roe", "plant queries (measurements, models)"),
+            (P.RoePlant, "model_at", "plant queries (measurements, models)"),
+            (P.TruthPlant, "mean_roe", "plant queries (measurements, models)"),
+            (P.TruthPlant, "model_at", "plant queries (measurements, models)"),
+            (E.Simulation, "_guide", "guidance (re-plans, burns)"),
+            (E.Simulation, "_gnc_events", "GNC events (orbit_reached checks)"),
+            (EV.EventStepper, "quiet_until", "event stepper: next event"),
+            (EV.EventStepper, "_fast_forward", "event stepper: fast-forwards"),
+            (P.RoePlant, "history", "plant history (records)"),
+            (P.TruthPlant, "history", "plant history (records)"),
+            (agent_mod.Agent, "tick", "Agent.tick")):
+        wrap(owner, name, label)
+    try:
+        _, wall, sim, _ = closed_loop(spec, dynamics, True, duration)
+    finally:
+        for owner, name, f in reversed(patched):
+            setattr(owner, name, f)
+    return wall, dict(parts)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="6 h instead of 24 h")
+    ap.add_argument("--repeat", type=int, default=3, help="interleaved repetitions (best of)")
     args = ap.parse_args()
     duration = DAY / 4 if args.quick else DAY
     spec = load_spec(ROOT / "spec/visors")
-    rk4 = bare_rk4(duration)
-    print(f"bare RK4 of one pair, 1 s step, J2 + drag, {duration / 3600:.0f} h: {rk4:.2f} s")
+    rk4: list[tuple[float, float]] = []
+    runs: dict[str, list] = {"roe": [], "truth": []}
+    for _ in range(max(1, args.repeat)):
+        rk4.append(bare_rk4(duration))
+        for dynamics in runs:
+            runs[dynamics].append(closed_loop(spec, dynamics, True, duration))
+    rk_cpu, rk_wall = min(c for c, _ in rk4), min(w for _, w in rk4)
+    print(f"bare RK4 of one pair, 1 s step, J2 + drag, {duration / 3600:.0f} h: {rk_cpu:.2f} s CPU "
+          f"({rk_wall:.2f} s wall), best of {len(rk4)}")
+    for dynamics, target in (("roe", 1.0), ("truth", 2.0)):
+        cpu = min(r[0] for r in runs[dynamics])
+        wall = min(r[1] for r in runs[dynamics])
+        _, _, se, re_ = runs[dynamics][0]
+        c1, w1, s1, r1 = closed_loop(spec, dynamics, False, duration)
+        same = (r1.events == re_.events and r1.timeline == re_.timeline and np.array_equal(r1.rtn, re_.rtn)
+                and np.array_equal(r1.sigma, re_.sigma))
+        print(f"{dynamics:5s} plant: event-stepped {cpu:.2f} s CPU ({wall:.2f} s wall, {se.ticks} agent ticks) = "
+              f"{cpu / rk_cpu:.2f}x the bare RK4 (target <= {target:.0f}x); 1 Hz {c1:.2f} s CPU "
+              f"({s1.ticks} ticks): speed-up {c1 / cpu:.1f}x; identical: {same}; "
+              f"{sum(len(v) for v in re_.dv_log.values())} burns, {sum(re_.risk_evaluations.values())} "
+              "GNC-046 evaluations")
     for dynamics in ("roe", "truth"):
-        w1, s1, r1 = closed_loop(spec, dynamics, False, duration)
-        we, se, re_ = closed_loop(spec, dynamics, True, duration)
-        same = r1.events == re_.events and r1.timeline == re_.timeline and np.array_equal(r1.rtn, re_.rtn)
-        print(f"{dynamics:5s} plant: 1 Hz {w1:.2f} s ({s1.ticks} agent ticks), event-stepped {we:.2f} s "
-              f"({se.ticks} ticks): speed-up {w1 / we:.1f}x, {we / rk4:.2f}x the bare RK4; "
-              f"identical: {same}; {sum(len(v) for v in re_.dv_log.values())} burns, "
-              f"{sum(re_.risk_evaluations.values())} GNC-046 evaluations")
-    # where the event-stepped time goes (ROE plant)
-    sc = load_scenario(ROOT / "scenarios/visors/nominal_campaign.yaml", spec)
-    sc.duration_s, sc.dynamics = duration, "roe"
-    sim = Simulation(sc, spec)
-    prof = cProfile.Profile()
-    prof.enable()
-    sim.run()
-    prof.disable()
-    stats = pstats.Stats(prof)
-    total = sum(v[3] for k, v in stats.stats.items() if k[2] == "run" and k[0].endswith("engine.py"))
-    wanted = {"_evaluate_risk": "GNC-046 evaluations", "update": "navigation measurement updates",
-              "replan": "guidance re-plans (incl. CAM)", "tick": "Agent.tick", "quiet_until": "event-stepping checks",
-              "fast_forward": "fast-forwards", "history": "plant history"}
-    print("event-stepped ROE run, cumulative time by part (profiled):")
-    for (file, _line, func), v in sorted(stats.stats.items(), key=lambda kv: -kv[1][3]):
-        if func in wanted and "visors_logic" in file:
-            print(f"  {wanted.pop(func):32s} {v[3]:6.2f} s  {100 * v[3] / total:4.0f} %  ({v[1]} calls)")
+        wall, parts = by_part(spec, dynamics, duration)
+        print(f"where the event-stepped {dynamics} run's time goes ({wall:.2f} s wall, timed):")
+        for label, t in sorted(parts.items(), key=lambda kv: -kv[1]):
+            print(f"  {label:40s} {t:6.2f} s  {100 * t / wall:4.0f} %")
+        rest = wall - sum(parts.values())
+        print(f"  {'the rest (engine loop, integrator, ...)':40s} {rest:6.2f} s  {100 * rest / wall:4.0f} %")
 
 
 if __name__ == "__main__":

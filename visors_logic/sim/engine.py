@@ -18,6 +18,13 @@ Both spacecraft run the real :class:`visors_logic.runtime.agent.Agent` at 1 Hz. 
 Dynamics (plant.py) are queried when the navigation filter takes a measurement (once a minute),
 when GNC needs a model and at the end for the recorded history (vectorised). The GNC never sees
 the plant's state directly: it works from its navigation filter's mean-ROE estimate (gnc.py).
+
+The plant, the navigation filters and the telemetry derivation are the three seams of
+interfaces.py (typing.Protocol): ``Simulation(..., plant=, navigation=, telemetry=)`` takes a
+user's own. The engine names no mission id: modes, GNC events, subsystems and members come
+from the spec's meanings (meanings.py). With event stepping (events.py, the default) the
+agents are ticked only at the seconds where something can change them; the result is exactly
+that of ticking them every second (tests/sim/test_events.py).
 """
 from __future__ import annotations
 

@@ -15,6 +15,16 @@ burn, a telemetry value or an FD condition changing (found by bisection: the tim
 channels are monotonic between events) -- and fast-forwards to the second before it, updating
 those counters exactly as the skipped ticks would have. The engine then ticks normally again.
 
+Tick only when something can change an agent: a second at which only the simulation's own GNC
+has work (a burn or a re-plan, a navigation slot with a GNC-046 evaluation or a GNC event check)
+is a *GNC-only* second: the agents' (quiet) tick of that second is fast-forwarded like the others
+and only the GNC part of the engine's step runs. The navigation measurements and the 60 s
+orbit_reached checks of a Transfer are flown inside the skip itself (_fly_slots); a check that
+succeeds queues its event and ends the skip, so the agents tick the next second. A 24 h nominal
+campaign ticks the agents 28 times (the 1 Hz reference: 172,802; benchmarks/bench_sim.py).
+A link with random misbehaviour (loss, duplicates, reordering) is not predictable: then every
+second is ticked.
+
 Exactness is tested against the 1 Hz run (Simulation(..., event_stepping=False)) on every
 scenario: same decisions and events at the same seconds, same timelines, burns, link statistics
 and trajectories (tests/sim/test_events.py).
