@@ -62,16 +62,17 @@ def run(args) -> int:
             jobs.append(("replay", path, None))
         else:
             jobs.append(("sim", path, load_scenario(path, spec)))
+    from ..verify.properties import catalogue
+    try:
+        names = {p.name for p in select(args.only, catalogue(spec))}
+    except KeyError as exc:
+        known = ", ".join(p.name for p in catalogue(spec))
+        raise UsageError(f"unknown property {exc.args[0]!r}; the properties are: {known}") from None
     progress = progress_reporter()
     opts = Options(bound=spec.link.capacity, bmc_depth=args.bmc_depth,
                    assumption_checks=not args.no_assumption_checks)
     prover = Prover(spec, opts, progress)
-    prover_catalogue = prover.catalogue
-    try:
-        props = select(args.only, prover_catalogue)
-    except KeyError as exc:
-        names = ", ".join(p.name for p in prover_catalogue)
-        raise UsageError(f"unknown property {exc.args[0]!r}; the properties are: {names}") from None
+    props = [p for p in prover.catalogue if p.name in names]
     results = prover.run(props)
     reach = None
     if not args.only:
