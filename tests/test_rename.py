@@ -159,6 +159,7 @@ def _rename_decision(value: dict, names: dict[str, str]) -> dict:
     return out
 
 
+@pytest.mark.slow
 def test_decide_gives_the_same_answers_renamed(copies, capsys):
     original, renamed, names = copies
     count = 0
