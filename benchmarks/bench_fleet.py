@@ -8,7 +8,8 @@ round-robin schedules), the wall time of one simulated hour (``--quick``: a tent
 scaled), and as the baseline measured in the same run the bare truth propagation of the same
 N bodies over the same hour (the RK4 of Eq. 1 alone). ``ratio`` = closed loop / baseline.
 Also the cost of one filter update per member (predict, Eqs. 9-10, and one measurement,
-Eqs. 11-12) of the single-member :class:`InformationFilter`, against N, and the wall time of
+Eqs. 11-12) of the single-member :class:`InformationFilter`, against N (single-threaded BLAS,
+as in the loop, and with numpy's default threads), and the wall time of
 the optimal {T, N} schedule search of one member (N = 8, 2D).
 
 The machine is shared: compare ratios within one run, not seconds across runs.
@@ -29,7 +30,7 @@ from visors_logic.fleet import aff, relative  # noqa: E402
 from visors_logic.fleet.crtbp import Lissajous, Propagator  # noqa: E402
 from visors_logic.fleet.filter import InformationFilter  # noqa: E402
 from visors_logic.fleet.schedule import Problem, optimise  # noqa: E402
-from visors_logic.fleet.sim import FleetConfig, layout, run  # noqa: E402
+from visors_logic.fleet.sim import FleetConfig, _one_blas_thread, layout, run  # noqa: E402
 
 
 def bare_truth(n: int, seconds: float) -> float:
@@ -76,9 +77,13 @@ def main() -> None:
         t0 = time.perf_counter()
         res = run(cfg)
         loop = (time.perf_counter() - t0) * scale
-        base = bare_truth(n, seconds) * scale
+        with _one_blas_thread():
+            base = bare_truth(n, seconds) * scale
+            upd = filter_update_us(n)
+        upd_threads = filter_update_us(n, 50)
         case = {"n": n, "closed_loop_s_per_sim_hour": round(loop, 3), "bare_truth_s_per_sim_hour": round(base, 3),
-                "ratio_closed_loop_vs_truth": round(loop / base, 2), "filter_update_us": round(filter_update_us(n), 1),
+                "ratio_closed_loop_vs_truth": round(loop / base, 2), "filter_update_us": round(upd, 1),
+                "filter_update_us_default_blas_threads": round(upd_threads, 1),
                 "rms_formation_error_m": round(res.rms_formation_error(), 3)}
         out["cases"].append(case)
         print(json.dumps(case), flush=True)
@@ -91,7 +96,8 @@ def main() -> None:
     refs = layout(8, 2, 100.0, 3)
     prob = Problem.from_geometry(refs[1:] - refs[0], a, q, aff.noise_cov(dim), "identity")
     t0 = time.perf_counter()
-    res_s = optimise(prob, 14, 1, restarts=0)
+    with _one_blas_thread():
+        res_s = optimise(prob, 14, 1, restarts=0)
     out["schedule_search_n8_T14_s"] = round(time.perf_counter() - t0, 2)
     out["schedule_search_evaluations"] = res_s.evaluations
     print(json.dumps({k: v for k, v in out.items() if k != "cases"}))
