@@ -157,3 +157,19 @@ def test_sim_junit_one_suite_per_scenario(tmp_path, repo, capsys, monkeypatch):
     assert all(c.get("file") == scenario for c in cases)
     for attr in ("timestamp", "hostname", "skipped", "tests", "failures", "errors", "time"):
         assert suites[0].get(attr) is not None
+
+
+def test_fuzz_junit_one_case_per_property(tmp_path, repo, capsys, monkeypatch):
+    monkeypatch.chdir(repo)
+    out = tmp_path / "fuzz.xml"
+    code = main(["fuzz", "spec/visors", "--examples", "10", "--steps", "10", "--seed", "3", "--json",
+                 "--junit", str(out)])
+    report = json.loads(capsys.readouterr().out)
+    s = ET.parse(out).getroot().find("testsuite")
+    cases = s.findall("testcase")
+    assert [c.get("name") for c in cases] == report["properties"]
+    assert int(s.get("failures")) == (0 if code == 0 else 1) == sum(c.find("failure") is not None for c in cases)
+    spec_props = {c.get("name"): c for c in cases if c.get("name") in
+                  {d["id"] for d in yaml.safe_load((repo / "spec/visors/properties.yaml").read_text())["properties"]}}
+    assert spec_props and all(c.get("file") == "spec/visors/properties.yaml" and int(c.get("line")) > 0
+                              for c in spec_props.values())

@@ -29,6 +29,8 @@ def register(sub) -> None:
                    help="seconds to spend shrinking a failure (default 20)")
     p.add_argument("--save", type=Path, metavar="FILE", help="write a violation's trace as a scenario YAML")
     p.add_argument("--json", action="store_true", help="print a JSON report")
+    p.add_argument("--junit", type=Path, metavar="FILE",
+                   help="also write JUnit XML: one test case per property checked (the violated one fails)")
     p.add_argument("--list", action="store_true", help="list the properties and assumptions and exit")
     p.set_defaults(func=run)
 
@@ -93,4 +95,31 @@ def run(args) -> int:
         args.save.write_text(yaml.safe_dump(doc, sort_keys=False), encoding="utf-8")
         print(f"counterexample scenario: {args.save}", file=sys.stderr)
     print(report.to_json(result) if args.json else report.to_text(result))
+    if args.junit:
+        _write_junit(args.junit, spec, result)
     return outcome(result.passed)
+
+
+def _write_junit(out: Path, spec, result) -> None:
+    """One <testcase> per property the campaign checked (visors_logic/junit.py), at the
+    property's entry in properties.yaml (or the spec element a built-in check is about)."""
+    from ..junit import Case, Suite, to_xml
+    from ..sarif import property_location
+
+    where = {d.id: str(d.loc) for d in spec.properties}
+    v = result.violation
+    cases = []
+    for name in result.properties:
+        loc = property_location(spec, name, where.get(name, ""))
+        failure = None
+        if v is not None and v.property == name:
+            failure = ("violated", v.message, f"step {v.step}" + (f", member {v.member}" if v.member else "")
+                       + f": {v.message}")
+        share = result.seconds / max(1, len(result.properties))  # one campaign checks them all together
+        cases.append(Case(name, result.spec, share, loc.file, loc.line, failure,
+                          stdout=f"{result.examples} examples, {result.ticks} ticks, seed {result.seed}"))
+    suite = Suite(f"fuzz {result.spec}", cases, package="fuzz",
+                  properties={"seed": str(result.seed), "examples": str(result.examples),
+                              "assumptions": ", ".join(result.in_force), "dropped": ", ".join(result.dropped)})
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(to_xml([suite]), encoding="utf-8")
