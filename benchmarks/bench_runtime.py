@@ -3,7 +3,9 @@
 Run: ``python benchmarks/bench_runtime.py``. Prints medians and ratios against baselines
 measured in the same run: a plain dict-based transition (the floor for any table lookup in
 Python) and a guarded ``transitions`` trigger (what the library itself costs per event).
-Targets (issue: foundation): FR decision median <= 5 us, load+validate <= 0.5 s.
+Targets (issue: foundation): FR decision median <= 5 us, load+validate <= 0.5 s; (issue 8: one
+semantics) FR decision <= 1 us, Agent.tick <= 10 us with the runtime an instantiation of the one
+step definition; the step on a changed diagnosis is reported beside them.
 """
 from __future__ import annotations
 
@@ -75,7 +77,33 @@ def main() -> None:
         psm.fire("cmd_mode_science", "ground")
 
     psm_trigger = per_call(psm_fire, 5_000) / 2
+
+    # The one step definition (semantics/member.py) as the runtime: its FR decision (memoised),
+    # a whole step on a changed diagnosis, a quiet cycle, and a quiet Agent.tick at 1 Hz.
+    from visors_logic import Agent
+    from visors_logic.runtime.state import StepInputs
+
+    member = runtime.member
+    s0 = runtime.to_model(runtime.initial_state())
+    definition_decide = per_call(lambda: member.decide(fault, "passive", "autonomous_nominal", list(on),
+                                                       list(cycles), -1, fault), 200_000)
+    up = runtime.initial_state()
+    if not up.app_running:
+        up = runtime.boot(up.evolve(bus=spec.bus.hosts_software))
+    up = up.evolve(regime="autonomous_nominal")
+    changed = StepInputs(fault, diagnosis_changed=True)
+    step_changed = per_call(lambda: runtime.step(up, changed, "dsc"), 20_000)
+    quiet = StepInputs(healthy)
+    step_quiet = per_call(lambda: runtime.step(up, quiet, "dsc"), 200_000)
+    agent = Agent(runtime, spec.spacecraft[0].id, state=up)
+    clock = iter(range(10**9))
+    tick_quiet = per_call(lambda: agent.tick(float(next(clock))), 50_000)
+    del s0
     results = {
+        "definition_fr_decide_us": definition_decide * 1e6,
+        "runtime_step_changed_diagnosis_us": step_changed * 1e6,
+        "runtime_step_quiet_us": step_quiet * 1e6,
+        "agent_tick_quiet_us": tick_quiet * 1e6,
         "fr_decide_us": decide * 1e6,
         "fr_decide_no_fault_us": decide_healthy * 1e6,
         "mode_fire_us": fire * 1e6,
