@@ -10,7 +10,9 @@ random FMECA fault, blackouts, bus-exit warnings; ROE plant, event stepping):
 * ``visors-logic campaign`` with 1 worker (in process), 2 local worker processes, and a Dask
   ``LocalCluster`` of 2 worker processes: runs per second and pair-days per second over the
   runs loop (the SQLite commits included), and the extrapolated wall time of 1,000 pair-days
-  (the issue's target: <= 120 s on this 2-core machine);
+  (the issue's target: <= 120 s on this 2-core machine), and the CPU seconds per pair-day
+  (this process and its reaped workers), whose ratio to the plain sim's does not depend on what
+  else runs on the machine;
 * the store's overhead per run: one committed transaction of a typical record.
 
 Run: .venv/bin/python benchmarks/bench_campaign.py [--runs N] [--json FILE]
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import resource
 import sqlite3
 import tempfile
 import time
@@ -29,7 +32,7 @@ CAMPAIGN = ROOT / "scenarios" / "campaigns" / "visors_pair_day.yaml"
 DAY = 86400.0
 
 
-def baseline(campaign, runs: int) -> tuple[float, float]:
+def baseline(campaign, runs: int) -> tuple[float, float, float]:
     """Wall seconds of the campaign's first ``runs`` runs as plain sims, one after another
     (scenario file, load, run, evaluate: what ``visors-logic sim`` does), and their pair-days."""
     from visors_logic.campaign.sampling import run_scenario_dict, scenario_yaml
@@ -40,6 +43,7 @@ def baseline(campaign, runs: int) -> tuple[float, float]:
 
     spec = load_spec(campaign.spec_dir)
     wall = days = 0.0
+    c0 = time.process_time()
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(runs):
             where = Path(tmp) / f"run{i}.yaml"
@@ -50,7 +54,15 @@ def baseline(campaign, runs: int) -> tuple[float, float]:
             R.evaluate(result)
             wall += time.perf_counter() - t0
             days += sc.duration_s / DAY
-    return wall, days
+    return wall, days, time.process_time() - c0
+
+
+def cpu_s() -> float:
+    """CPU seconds of this process and of its finished (reaped) children: the campaign's workers
+    once their pool or cluster has shut down. Immune to other load on the machine."""
+    me = resource.getrusage(resource.RUSAGE_SELF)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
 
 
 def campaign_run(runs: int, extra: list[str]) -> dict:
@@ -95,11 +107,13 @@ def main() -> None:
     from visors_logic.campaign.model import load_campaign
 
     campaign = load_campaign(CAMPAIGN)
-    base_s, base_days = baseline(campaign, args.runs)
+    base_s, base_days, base_cpu = baseline(campaign, args.runs)
     base_rate = base_days / base_s
     print(f"baseline: the same {args.runs} runs as plain sims, one after another: {base_s / base_days:.2f} s "
           f"per pair-day ({base_rate:.3f} pair-days/s)")
-    figures: dict = {"baseline_sim_s_per_pair_day": round(base_s / base_days, 3), "configurations": {}}
+    print(f"  CPU {base_cpu / base_days:.2f} s per pair-day; load average {open('/proc/loadavg').read().split()[0]}")
+    figures: dict = {"baseline_sim_s_per_pair_day": round(base_s / base_days, 3),
+                     "baseline_cpu_s_per_pair_day": round(base_cpu / base_days, 3), "configurations": {}}
     configs = [("1 worker (in process)", ["--workers", "1"]), ("2 local processes", ["--workers", "2"])]
     try:
         import distributed  # noqa: F401
@@ -107,6 +121,7 @@ def main() -> None:
     except ImportError:
         print("distributed is not installed: no Dask figure")
     for label, extra in configs:
+        c0 = cpu_s()
         if extra == ["dask"]:
             from distributed import LocalCluster
             with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
@@ -114,12 +129,17 @@ def main() -> None:
                 r = campaign_run(args.runs, ["--scheduler", cluster.scheduler_address])
         else:
             r = campaign_run(args.runs, extra)
+        cpu = cpu_s() - c0  # for Dask: the cluster's start-up and shut-down included
         r["ratio_to_plain_sim"] = round(r["pair_days_per_s"] / base_rate, 3)
+        r["cpu_s_per_pair_day"] = round(cpu / args.runs, 3)
+        r["cpu_ratio_to_plain_sim"] = round((base_cpu / base_days) / (cpu / args.runs), 3)
+        r["load_average"] = float(open("/proc/loadavg").read().split()[0])
         figures["configurations"][label] = r
         print(f"{label}: {r['runs']} pair-days in {r['wall_s_runs']:.1f} s (command {r['wall_s_command']:.1f} s): "
               f"{r['runs_per_s']:.3f} runs/s, {r['pair_days_per_s']:.3f} pair-days/s = "
               f"{r['ratio_to_plain_sim']:.2f} x the plain sim; 1,000 pair-days ~ "
-              f"{r['extrapolated_1000_pair_days_s']:.0f} s (target 120 s)")
+              f"{r['extrapolated_1000_pair_days_s']:.0f} s (target 120 s); CPU {r['cpu_s_per_pair_day']:.2f} s per "
+              f"pair-day = {r['cpu_ratio_to_plain_sim']:.2f} x the plain sim's efficiency; load {r['load_average']}")
     per_run = store_overhead()
     figures["store_overhead_s_per_run"] = per_run
     figures["store_overhead_fraction_of_a_pair_day"] = round(per_run / (base_s / base_days), 6)
