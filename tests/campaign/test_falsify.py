@@ -79,3 +79,30 @@ def test_cma_es_finds_two_deputies_where_random_sampling_of_the_same_budget_does
     assert "FAIL  never_both_active" in capsys.readouterr().out
     replay = json.loads((tmp_path / "worst.json").read_text())
     assert replay["both_active_autonomous_s"] == best.record["both_active_autonomous_s"]
+
+
+@pytest.mark.slow
+def test_the_2022_timers_are_exact_under_event_stepping(tmp_path):
+    """The holding period and the auto-switch buffer end at the same seconds whether the engine
+    steps on events or ticks every second (the reference), on a run with two deputies."""
+    from visors_logic.campaign.sampling import scenario_yaml
+    from visors_logic.sim.engine import run_scenario
+    from visors_logic.sim.scenario import load_scenario
+    from visors_logic.spec.load import load_spec
+
+    campaign = load_campaign(CONOPS2022)
+    # a run whose risk covers the lost link for longer than the buffer (found by brute force
+    # over the campaign's own runs, without simulating)
+    index = next(i for i in range(5000) if buffer_window_s(values(campaign, latent(campaign, i))) > BUFFER_S + 3)
+    sc = scenario(campaign, latent(campaign, index), index)
+    where = tmp_path / "run.yaml"
+    where.write_text(scenario_yaml(sc, campaign, where), encoding="utf-8")
+    spec = load_spec(campaign.spec_dir)
+    scn = load_scenario(where, spec)
+    fast, slow = run_scenario(scn, spec), run_scenario(scn, spec, event_stepping=False)
+    assert fast.events == slow.events and fast.timeline == slow.timeline
+    assert fast.both_active_autonomous_s == slow.both_active_autonomous_s > 0
+    lines = [(t, m, text) for t, m, text in fast.events if "holding period over" in text or "auto-switch" in text]
+    starts = {m: t for t, m, text in fast.events if text == "auto-switch buffer starts"}
+    promoted = [(t, m) for t, m, text in lines if text.startswith("auto-switch: promoted")]
+    assert promoted and all(t - starts[m] == BUFFER_S for t, m in promoted)  # the buffer lasts 300 s
