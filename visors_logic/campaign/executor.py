@@ -66,7 +66,7 @@ def run_task(task: Task) -> dict:
 
 class Serial:
     workers = 1
-    label = "in process"
+    label = "this process"
 
     def run(self, tasks: Iterable[Task], on_done: Callable[[dict], None]) -> None:
         for task in tasks:
