@@ -73,6 +73,7 @@ class Runtime:
         # Table forms for the `decide` command, codegen and the fuzz's expectations; each is
         # checked equal to the one definition exhaustively (tests/verify/test_one_semantics.py).
         self.responder = FaultResponder(spec)
+        self.member.table = self.responder
         self.modes = ModeTable(spec)
         self.active = spec.maneuvering_role
         self.passive = spec.non_maneuvering_role
@@ -223,6 +224,8 @@ class Runtime:
 
     def _decision(self, d: dict, regime: str, s: dict) -> Decision:
         """The runtime's report of the definition's FR decision."""
+        if "decision" in d:  # from the lookup tables: their Decision, as is
+            return d["decision"]
         if d["level"] != NONE:
             return self._describe(d, s)
         if not d["in_fr"]:

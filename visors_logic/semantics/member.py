@@ -100,9 +100,11 @@ class MemberEncoding:
         self.trigger_of = mode_response_triggers(spec)
         self.escape_mode = escape_mode(spec)
         self._compiled: dict[int, Any] = {}  # id(expr) -> compiled Python guard (concrete ops)
-        self._decisions: dict[tuple, dict] = {}  # memo of concrete FR decisions
-        fr_ = spec.fault_response
-        self._fr_reads = tuple(dict.fromkeys((fr_.l3.status, *(r.status for r in fr_.l1.rules), *fr_.l2.inputs)))
+        # Concrete fast path of decide: the FR lookup tables (runtime.response.FaultResponder),
+        # checked equal to _decide exhaustively (tests/verify/test_one_semantics.py). Set by the
+        # runtime; None: decide is _decide.
+        self.table: Any = None
+        self._as_dict: dict[int, tuple[Any, dict]] = {}  # id(Decision) -> (Decision, its fields)
         fr = spec.fault_response
         self.fr = fr
         facts = spec.facts
@@ -301,18 +303,29 @@ class MemberEncoding:
     def decide(self, statuses, role, regime, on, cycles, prio, env=None) -> dict:
         """The FR decision as terms: level, role/mode response, subsystem action, priority.
         ``env`` (statuses and state names) is read only by an L3 active override. Concrete
-        decisions are memoised (a pure function of its arguments; the result is not mutated)."""
+        decisions come from the FR lookup tables when the runtime attached them (``table``)."""
         if self.ops.reference:
             return self._decide(statuses, role, regime, on, cycles, prio, env)
-        key: tuple = (role, regime, tuple(on), tuple(cycles), prio, tuple(statuses[n] for n in self._fr_reads))
-        if self.fr.l3.active_override is not None:
-            key += (tuple(sorted((env or statuses).items())),)
-        found = self._decisions.get(key)
-        if found is None:
-            if len(self._decisions) > 1 << 16:
-                self._decisions.clear()
-            found = self._decisions[key] = self._decide(statuses, role, regime, on, cycles, prio, env)
-        return found
+        if self.table is None:
+            return self._decide(statuses, role, regime, on, cycles, prio, env)
+        decision = self.table.decide(statuses, role, regime, on, cycles, prio, env)
+        found = self._as_dict.get(id(decision))
+        if found is None or found[0] is not decision:
+            found = (decision, self._fields(decision))
+            if decision.level is not None:  # the tables' prebuilt decisions: one dict each
+                self._as_dict[id(decision)] = found
+        return found[1]
+
+    def _fields(self, decision) -> dict:
+        """A Decision (of the tables) as the definition's decision dict."""
+        sub, act = decision.subsystem_action or (NONE, NONE)
+        fields = {"level": decision.level or NONE, "role_resp": decision.role_response,
+                  "mode_resp": decision.mode_response, "sub": sub, "act": act, "prio": decision.priority,
+                  "rule": decision.rule, "gated": decision.gated, "decision": decision}
+        if decision.level is None:
+            fields.update(level=NONE, role_resp="no_switch", mode_resp="no_mode_switch", sub=NONE, act=NONE,
+                          prio=-1)
+        return fields
 
     def _decide(self, statuses, role, regime, on, cycles, prio, env=None) -> dict:
         ops = self.ops
