@@ -71,3 +71,15 @@ def test_noiseless_local_centres_coincide_in_closed_loop():
     assert res.centre_spread.max() < 1e-4
     checks = fs.evaluate(sc, res)
     assert all(ok for _, ok, _ in checks)
+
+
+def test_sixteen_spacecraft_at_l2_run_with_every_member_in_the_loop():
+    # issue 12 item 6: the scenario's full hour is `visors-logic sim scenarios/aff/sixteen_l2_hour.yaml`
+    # (seconds per simulated hour in benchmarks/bench_fleet.py); here its first 120 s.
+    sc = fs.load(AFF / "sixteen_l2_hour.yaml")
+    sc.config.duration_s = 120.0
+    res = run(sc.config)
+    assert res.config.n == 16 and res.config.dynamics == "crtbp"
+    assert res.filter_updates == 16 * 30
+    assert res.est_err.max() < 0.1  # AFF-filtered relative positions to centimetres
+    assert res.formation_err.max() < 1.0

@@ -30,8 +30,11 @@ because Y_i's position-velocity cross-information turns the spread of the remote
 offsets (metres) into a centre *velocity* (cm/s) that every controller then matches; without
 the cross terms the formation holds, with a larger error than W_i = I (the paper's
 "trade off between the robustness of the information weighted virtual center versus the
-performance of the unweighted"). ``mask`` restricts the remote terms to some members (zero weight on the others: the simple
-leader-follower case, where a follower uses the leader only).
+performance of the unweighted").
+
+``mask`` restricts the remote terms to some members (zero weight on the others: the simple
+leader-follower case, where a follower uses the leader only; the fixed n-sensor case, where a
+member uses the remotes it senses).
 
 For noiseless relative states every member's local centre, taken to inertial coordinates
 (x_i + x_ci), is the same point, the centralised centre of Ref. 13 (:func:`central_centre`),

@@ -22,7 +22,7 @@ most e_max (plus estimation error, cm) by construction.
 * ``divergence``: |e_ji / e_max| > ``factor`` (ellipsoid norm) with no maneuver broadcast by
   j over the last ``grace_s``, held for ``persistence_s``: j is "not correcting";
 * ``innovation``: the mean NIS of i's last ``window`` measurements of j above
-  ``nis_threshold`` (chi-square: the 1e-6 upper quantile of the mean of ``window`` draws;
+  ``nis_threshold`` (chi-square: the 1e-9 upper quantile of the mean of ``window`` draws;
   the filter's design noise makes the mean NIS = dim in healthy runs): j does not
   move as broadcast (a thruster that fails while its commands are still sent);
 * the paper's own formation-break signal: i's centre cost (Eq. 13) above ``break_cost_m2``
@@ -62,7 +62,7 @@ class MonitorConfig:
     break_cost_m2: float = 0.0  # 0: 4 N min(e_max)^2 (every member two ellipsoid radii out)
 
 
-def chi2_mean_quantile(dof: int, window: int, tail: float = 1e-6) -> float:
+def chi2_mean_quantile(dof: int, window: int, tail: float = 1e-9) -> float:
     """Upper ``tail`` quantile of the mean of ``window`` independent chi-square(``dof``) draws,
     i.e. chi-square(dof * window) / window, by the Wilson-Hilferty cube-root approximation
     (no scipy; within 1% of the exact quantile for k >= 10 degrees of freedom)."""

@@ -234,6 +234,13 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
         q_of[:] = 0.0
         q_of[cfg.leader] = math.inf
         mask = others == cfg.leader
+    if cfg.architecture == "fixed":
+        # [AFF] Section III.A: unobserved spacecraft carry no information; the centre (and the
+        # filter's order) "may be reduced to eliminate the states corresponding to the
+        # unobserved": with W_i = I they would otherwise enter with full weight.
+        mask = np.zeros((n, n_remote), dtype=bool)
+        for i, sq in enumerate(schedules):
+            mask[i, sq] = True
     r_local = refs
     r_remote = refs[others]  # (N, N-1, s)
     rows = np.arange(n)
