@@ -104,7 +104,7 @@ table{{border-collapse:collapse}}tr:nth-child(even){{background:#f4f4f4}}img{{ma
 <code>{esc(summary['spec'])}</code>), {summary['simulated_pair_days']:.2f} pair-days simulated.</p>
 <h2>Outcome rates (Wilson 95 % intervals)</h2>
 <table><tr><th>outcome</th><th>runs</th><th>rate</th><th>95 % interval</th></tr>{rows}</table>
-<h2>Worst runs (lowest minimum RN separation)</h2>
+<h2>Worst runs (by outcome class, then lowest minimum RN separation)</h2>
 <table><tr><th>index</th><th>outcome</th><th>fault class</th><th>min RN [m]</th><th>CAMs</th>
 <th>delta-v [mm/s]</th><th>replay (from the campaign's output directory)</th></tr>{worst}</table>
 <h2>Figures</h2>{images}

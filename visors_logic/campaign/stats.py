@@ -54,7 +54,8 @@ def summarize(records: list[dict], runs_total: int, campaign) -> dict[str, Any]:
     by_fault: dict[str, Counter] = {}
     for r in records:
         by_fault.setdefault(r["fault_class"], Counter())[r["outcome"]] += 1
-    worst = sorted(ok, key=lambda r: (r["min_rn_separation_m"], -r.get("both_active_autonomous_s", 0.0)))[:10]
+    # worst first: by outcome class (both active, both maneuvering, below 5 m, ...), then separation
+    worst = sorted(ok, key=lambda r: (CLASSES.index(r["outcome"]), r["min_rn_separation_m"]))[:10]
     failing = [r for r in records if r["outcome"] != "passed"]
     return {
         "campaign": campaign.name, "file": campaign.file, "seed": campaign.seed, "spec": str(campaign.spec_dir),
