@@ -127,3 +127,22 @@ def test_commanded_burn_changes_the_velocity_by_dv(visors_spec, burn_mode):
     sim.ExecuteSimulation()
     diff = np.asarray(rec[0].v_BN_N[-1]) - np.asarray(rec[1].v_BN_N[-1])
     assert np.linalg.norm(diff - dv) < 1e-2 * np.linalg.norm(dv)
+
+
+def test_a_task_slower_than_the_fd_period_is_reported(repo, visors_spec, capfd):
+    mod_spec = importlib.util.spec_from_file_location("basilisk_pair", repo / "examples" / "basilisk_pair.py")
+    assert mod_spec and mod_spec.loader
+    example = importlib.util.module_from_spec(mod_spec)
+    mod_spec.loader.exec_module(example)
+    from Basilisk.utilities import macros
+
+    sim, _, modules, _, _, _ = example.build(visors_spec, seed=2, fsw_period_s=2.0)
+    ticks: list[float] = []
+    step = modules["osc"].logic.step
+    modules["osc"].logic.step = lambda t, x: (ticks.append(t), step(t, x))[1]
+    sim.InitializeSimulation()
+    sim.ConfigureStopTime(macros.sec2nano(10.0))
+    sim.ExecuteSimulation()
+    out = capfd.readouterr()
+    assert "slower than the spec's FD period" in out.out + out.err
+    assert ticks == [0.0, 2.0, 4.0, 6.0, 8.0, 10.0]  # it can only tick when Basilisk calls it

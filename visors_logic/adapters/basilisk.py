@@ -65,6 +65,8 @@ class VisorsFaultManagement(sysModel.SysModel):
         self._force_until_ns: int | None = -1
         self._force = np.zeros(3)
         self._spacecraft: Any = None
+        self._last_ns: int | None = None
+        self._warned_slow = False
 
     @property
     def agent(self):
@@ -82,12 +84,20 @@ class VisorsFaultManagement(sysModel.SysModel):
             self.bskLogger.bskLog(sysModel.BSK_ERROR,
                                   f"{self.ModelTag}: impulsive burns need attach_spacecraft(scObject)")
         self._next_tick_ns = int(CurrentSimNanos)
+        self._last_ns = None
         self._force_until_ns = -1
         self._force = np.zeros(3)
         self.cmdForceOutMsg.write(messaging.CmdForceInertialMsgPayload(), CurrentSimNanos, self.moduleID)
 
     def UpdateState(self, CurrentSimNanos):  # noqa: N802,N803 - Basilisk's method names
         now = int(CurrentSimNanos)
+        if self._last_ns is not None and now - self._last_ns > self.fd_period_ns and not self._warned_slow:
+            self._warned_slow = True
+            self.bskLogger.bskLog(sysModel.BSK_WARNING,
+                                  f"{self.ModelTag}: its task runs every {(now - self._last_ns) / 1e9:g} s, slower "
+                                  f"than the spec's FD period {self.spec.fd_period_s:g} s: FD persistence and "
+                                  "timeouts are then judged on a coarser clock than the one proved")
+        self._last_ns = now
         if now >= self._next_tick_ns:
             self._next_tick_ns = now + self.fd_period_ns
             msg = self.scStateInMsg()
