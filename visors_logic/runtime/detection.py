@@ -41,10 +41,18 @@ class FaultDetector:
         self._monitors = []
         for m in spec.monitors:
             status = spec.status[m.status]
-            conds = tuple((_compile(c), c.persistence_s) for c in m.conditions)
+            conds = tuple((_compile(c), self._samples(c.persistence_s)) for c in m.conditions)
             self._monitors.append((m.status, status.polarity == "working", m.combine == "and", conds))
         self.healthy = {s.id: s.polarity == "working" for s in spec.statuses}
         self.reset()
+
+    def _samples(self, persistence: float) -> int:
+        """How many consecutive true samples a condition needs: the fewest k >= 1 with
+        (k - 1) * period >= persistence (to within _EPS)."""
+        k = 1
+        while (k - 1) * self.period + _EPS < persistence:
+            k += 1
+        return k
 
     def reset(self) -> None:
         """Forget persistence history (app restart)."""
@@ -55,19 +63,16 @@ class FaultDetector:
         """One FD cycle: the full diagnosis (status -> value by its polarity)."""
         env = dict(telemetry)
         statuses: dict[str, bool] = {}
-        period = self.period
         for (status, working, all_of, conds), runs in zip(self._monitors, self._runs):
-            fault = all_of
-            i = 0
-            for fn, persistence in conds:
+            held = 0  # conditions that have held for their persistence
+            for i, (fn, needed) in enumerate(conds):
                 if fn(env):
-                    runs[i] += 1
-                    held = (runs[i] - 1) * period + _EPS >= persistence
+                    n = runs[i] = runs[i] + 1
+                    if n >= needed:
+                        held += 1
                 else:
                     runs[i] = 0
-                    held = False
-                fault = (fault and held) if all_of else (fault or held)
-                i += 1
+            fault = held == len(conds) if all_of else held > 0
             value = (not fault) if working else fault
             statuses[status] = value
             env[status] = value
