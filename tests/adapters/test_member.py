@@ -50,3 +50,18 @@ def test_bus_exit_warning_on_the_active_member_hands_the_role_over(visors_spec):
     assert dsc.app_running and dsc.role == active
     assert any("shutdown notice" in line for _, line in members["osc"].log)
     assert members["dsc"].nav is not None  # the GNSS packets crossed the link: relative navigation ran
+
+
+def test_a_removed_override_returns_the_channel_to_nominal(visors_spec):
+    """A fault that clears: the channel reads its nominal value again (monitors.yaml), so the
+    monitor's status recovers instead of staying latched on the last faulty value."""
+    link = IslLink(visors_spec.link, ("dsc", "osc"))
+    osc = MemberLogic(visors_spec, "osc", link, MemberConfig(mode="science", role="active"))
+    x = _states(0.0)["osc"]
+    osc.telemetry_overrides["prop_temperature_c"] = 60.0
+    osc.step(0.0, x)
+    assert osc.agent.db.values["prop_temperature_c"] == 60.0
+    del osc.telemetry_overrides["prop_temperature_c"]
+    osc.step(1.0, x)
+    nominal = next(c.nominal for c in visors_spec.channels if c.id == "prop_temperature_c")
+    assert osc.agent.db.values["prop_temperature_c"] == nominal

@@ -186,7 +186,11 @@ class MemberLogic:
         return RelativeOrbitModel(ChiefOrbit.from_array(chief), j2=True), roe
 
     def _telemetry(self, t: float) -> dict[str, Any]:
-        values: dict[str, Any] = {"gnc_time_to_risk_s": self.risk.value(t)}
+        """The channels whose value changed: GNC-046's prediction, the overrides, and the nominal
+        value of a channel whose override was removed (the fault cleared)."""
+        nominal = self.agent.db.nominal
+        values: dict[str, Any] = {k: nominal[k] for k in self.written if k in nominal}
+        values["gnc_time_to_risk_s"] = self.risk.value(t)
         values.update(self.telemetry_overrides)
         changed = {k: v for k, v in values.items() if self.written.get(k) != v}
         self.written.update(changed)
@@ -230,7 +234,10 @@ class MemberLogic:
         events, self.events = self.events, []
         ground, self.ground = self.ground, []
         bus_event, warning = self.bus.pop(0) if self.bus else (None, False)
+        was_running = self.agent.state.app_running
         out = self.agent.tick(t, self._telemetry(t), inbox, events, ground, bus_event, warning)
+        if self.agent.state.app_running and not was_running:
+            self.written = {}  # a booting app starts from a nominal database: write every channel again
         for line in out.log:
             self.log.append((t, line))
         st = self.agent.state
