@@ -46,7 +46,7 @@ from typing import Any
 from ..errors import Diagnostic, Location, SpecError
 from ..sim.scenario import FAULT_KINDS, WHO
 from ..spec.errors import Collector
-from ..spec.yamlsource import Node, Seq, load_yaml_file, nonfinite
+from ..spec.yamlsource import Node, load_yaml_file, nonfinite
 
 
 class CampaignError(SpecError):
@@ -418,8 +418,4 @@ def load_campaign(path: str | Path) -> Campaign:
                     text_sha256=hashlib.sha256(text).hexdigest(), description=str(data.get("description", "")))
 
 
-def is_campaign(data: Any) -> bool:
-    return isinstance(data, dict) and data.get("kind") == "campaign"
-
-
-__all__ = ["Campaign", "CampaignError", "Param", "load_campaign", "merge", "plain", "Seq"]
+__all__ = ["Campaign", "CampaignError", "Param", "load_campaign", "merge", "plain"]

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from .model import Campaign, Param
+from .model import Campaign
 
 
 def latent(campaign: Campaign, index: int) -> np.ndarray:
@@ -124,7 +124,3 @@ def scenario_yaml(sc: dict, campaign: Campaign, where: Path) -> str:
     out["spec"] = os.path.relpath(campaign.spec_dir, Path(where).resolve().parent)
     head = {k: out.pop(k) for k in ("kind", "name", "description", "spec", "seed") if k in out}
     return yaml.safe_dump(head, sort_keys=False, width=100) + yaml.safe_dump(out, sort_keys=False, width=100)
-
-
-def slots(campaign: Campaign) -> list[Param]:
-    return list(campaign.params)
