@@ -144,6 +144,34 @@ class UsageError(BadInput):
         return f"visors-logic: error: {self}"
 
 
+class MissingDependency(UsageError):
+    """An optional part of visors-logic needs a package that is not installed.
+
+    Common causes: ``sim --plot`` or campaign pictures without matplotlib (the ``plots``
+    extra), ``campaign --scheduler`` without ``distributed`` (the ``campaign`` extra). Remedy:
+    ``pip install 'visors-logic[EXTRA]'`` (the message names the extra); the README's test
+    set-up installs every extra.
+    """
+
+
+def require(module: str, extra: str):
+    """Import ``module`` or raise :class:`MissingDependency` naming the extra that brings it."""
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError as exc:
+        raise MissingDependency(f"{module} is not installed ({exc}); install it with "
+                                f"pip install 'visors-logic[{extra}]'") from None
+
+
+def pyplot():
+    """matplotlib's pyplot on the non-interactive Agg backend (the ``plots`` extra)."""
+    matplotlib = require("matplotlib", "plots")
+    matplotlib.use("Agg")
+    return require("matplotlib.pyplot", "plots")
+
+
 class SpecError(BadInput):
     """An input file failed validation; ``diagnostics`` lists every problem, in file order.
 

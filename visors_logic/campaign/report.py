@@ -19,9 +19,9 @@ COLORS = {"both_active": "#c0392b", "both_maneuvering": "#e67e22", "separation_b
 
 
 def figures(records: list[dict], summary: dict, out: Path) -> list[Path]:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from ..errors import pyplot
+
+    plt = pyplot()
 
     out.mkdir(parents=True, exist_ok=True)
     ok = [r for r in records if r["outcome"] != "crashed"]

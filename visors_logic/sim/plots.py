@@ -35,9 +35,9 @@ def _title(result, what: str) -> str:
 
 
 def plot_all(result, out_dir: Path) -> list[Path]:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from ..errors import pyplot
+
+    plt = pyplot()
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
