@@ -1,7 +1,8 @@
 # A variant of the undetectable fault: the member still plans and broadcasts its maneuvers but
 # its thrusters do not fire. The others' filters predict the broadcast motion, which does not
 # happen: the innovation monitor (mean NIS of the last 10 measurements of the member above the
-# chi-square 1e-9 quantile) flags it within minutes of its first maneuver.
+# chi-square 1e-9 quantile) flags it minutes after its first (ineffective) maneuver, which comes
+# only when its error reaches the ellipsoid (up to hours after the fault).
 kind: fleet
 name: fault_stuck_thrusters
 cite: "[AFF] Section III.C (fault), issue 12 item 5"

@@ -2,23 +2,24 @@
 
 Setup as the paper: free-body 2D dynamics, constant biases 20-25 uN, 1 uN white noise, 1 mN
 thrusters, 0.25 Hz AFF, e_max = 1 m (mass, not in the paper: 50 kg; a pseudo-random sparse
-aperture of radius 100 m). Runs of 12 h, seeds 3-5 (``python -c`` over
-:func:`visors_logic.fleet.sim.run`; the numbers are in the README), RMS formation error
-(against the true centralised centre) / mean delta-v per spacecraft:
+aperture of radius 100 m). Runs of 12 h (tick 4 s), RMS formation error (against the true
+centralised centre) / mean delta-v per spacecraft, seeds 3, 4, 5:
 
-=====================  ===============================================
-switched unweighted    0.57 m / 83 mm/s (seed 3)
-leader-follower        0.35 m / 82 mm/s (seed 3)
-switched, W_i = Y_i    diverges (km after 12 h on a ring, 100 m+ after 4 h)
-switched, decoupled    8.1 m / 53 mm/s (seed 3)
-=====================  ===============================================
+=====================  ==========================================================
+switched unweighted    0.57, 0.56, 0.56 m / 83, 66, 97 mm/s  (ring, seed 3: 0.56 m / 77 mm/s)
+leader-follower        0.35, 0.36, 0.39 m / 82, 62, 88 mm/s  (ring, seed 3: 0.35 m / 82 mm/s)
+switched, W_i = Y_i    diverges (100 m+ after 4 h; km after 12 h on the ring)
+switched, decoupled    8.1, 3.7 m / 53, 75 mm/s (seeds 3, 4)
+=====================  ==========================================================
 
 Reproduced: the switched architecture keeps the formation inside the 1 m ellipse with a single
-sensor per spacecraft; fuel of switched-unweighted and leader-follower within a few percent
-(on a ring formation 77 against 82 mm/s, the paper's ordering). Not reproduced: switched
-beating leader-follower in RMS position error (our metric favours leader-follower: its
-followers' drifts relative to the leader share the leader's bias, which the centroid removes),
-and the weighted case using more fuel than leader-follower. The tests below pin what holds and
+sensor per spacecraft, with about the fuel of leader-follower (switched / LF = 1.01, 1.06, 1.09;
+0.94 on a ring). Not reproduced: switched beating leader-follower in RMS position error (our
+centroid-based error favours leader-follower: its followers' drifts relative to the leader
+share the leader's bias, which the centroid removes), a robust fuel saving of switched over
+leader-follower (with this min-time controller the fuel per firing is fixed and the firing rate
+goes as the square root of the differential bias, nearly equal in the two), and the weighted
+case's fuel ordering (more than LF for seed 4, less for seed 3). The tests pin what holds and
 record the paper's RMS claim as a strict expected failure.
 """
 from __future__ import annotations
