@@ -31,7 +31,7 @@ from .test_scenario_validation import TRACE
 # The codes each command can end with (documented in README "Exit codes").
 CODES = {
     "check": (0, 2, 3), "decide": (0, 2, 3), "prove": (0, 1, 2, 3), "sim": (0, 1, 2, 3),
-    "fuzz": (0, 1, 2, 3), "generate": (0, 1, 2, 3), "schema": (0, 2, 3),
+    "fuzz": (0, 1, 2, 3), "generate": (0, 1, 2, 3), "schema": (0, 2, 3), "report": (0, 1, 2, 3),
 }
 DECIDE = ["--role", "passive", "--mode", "science", "--regime", "autonomous_nominal"]
 
@@ -83,6 +83,12 @@ CASES = {
     ("generate", 1): (lambda t, c: ["generate", VISORS, "--out", stale_dir(t, c), "--backend", "python",
                                     "--no-svg", "--check"], "stale"),
     ("generate", 2): (lambda t, c: ["generate", t / "nowhere"], "not found"),
+    ("report", 0): (lambda t, c: ["report", VISORS, "--only", "l2.complete", "--out", t / "r.html"],
+                    "report written"),
+    ("report", 1): (lambda t, c: ["report", overlapping_spec(t), "--only", "l2.deterministic", "--out",
+                                  t / "r.html"], "0/1 proved"),
+    ("report", 2): (lambda t, c: ["report", VISORS, "--only", "no.such.property", "--out", t / "r.html"],
+                    "unknown property"),
     ("schema", 0): (lambda t, c: ["schema", "--out", t / "schemas"], "wrote"),
     ("schema", 2): (lambda t, c: ["schema", "--out", _a_file(t)], "not a directory"),
 }
@@ -96,6 +102,7 @@ BREAK = {
     "fuzz": ("visors_logic.fuzz.runner.run_fuzz", ["fuzz", VISORS, "--examples", "1"]),
     "generate": ("visors_logic.codegen.generate.generate", ["generate", VISORS, "--out", None]),
     "schema": ("visors_logic.spec.schema.schema_text", ["schema", "--out", None]),
+    "report": ("visors_logic.report.html.render", ["report", VISORS, "--only", "l2.complete", "--out", None]),
 }
 
 
