@@ -37,8 +37,9 @@ def healthy(spec):
 
 # ---------------------------------------------------------------- the quiet-cycle shortcut
 
-def quiet_lemma(spec) -> z3.CheckSatResult:
-    """sat iff some state under a quiet input (as Runtime.quiet defines it) changes."""
+def quiet_step(spec):
+    """The definition's symbolic step of a member under a quiet input (no command, event, bus
+    event, warning, message or changed diagnosis): (model, state, inputs, next state)."""
     model = FormationModel(spec)
     f = model.frame(0)
     model.add_inputs(f, 0)
@@ -47,6 +48,12 @@ def quiet_lemma(spec) -> z3.CheckSatResult:
     inp.update(changed=z3.BoolVal(False), event=ops.enum(d.events, NONE), ground=ops.enum(d.ground, NONE),
                bus_event=ops.enum(d.bus_events, NONE), warning=z3.BoolVal(False), inbox=[])
     after, _ = model.enc.step(s, inp)
+    return model, s, inp, after
+
+
+def quiet_lemma(spec) -> z3.CheckSatResult:
+    """sat iff some state under a quiet input (as Runtime.quiet defines it) changes."""
+    model, s, inp, after = quiet_step(spec)
     app = model.enc.app_status
     precondition = z3.Not(z3.And(s["app"], z3.Or(s["demote"], z3.Not(inp["statuses"][app]))))
     solver = z3.Solver()
@@ -63,17 +70,9 @@ def test_a_quiet_cycle_changes_nothing(visors_spec, changes):
     assert quiet_lemma(with_role_switch(visors_spec, **changes)) == z3.unsat
 
 
-def test_the_quiet_lemma_is_not_vacuous(visors_spec, monkeypatch):
+def test_the_quiet_lemma_is_not_vacuous(visors_spec):
     """Without its precondition (a pending demotion) the same query finds a change."""
-    spec = with_role_switch(visors_spec, demote_before_promote=False)
-    model = FormationModel(spec)
-    f = model.frame(0)
-    model.add_inputs(f, 0)
-    s, inp = f.members[0], dict(f.inputs[0])
-    ops, d = model.ops, model.d
-    inp.update(changed=z3.BoolVal(False), event=ops.enum(d.events, NONE), ground=ops.enum(d.ground, NONE),
-               bus_event=ops.enum(d.bus_events, NONE), warning=z3.BoolVal(False), inbox=[])
-    after, _ = model.enc.step(s, inp)
+    model, s, inp, after = quiet_step(with_role_switch(visors_spec, demote_before_promote=False))
     solver = z3.Solver()
     solver.add(z3.Not(model.equal(after, s)))
     assert solver.check() == z3.sat
