@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from ..runtime.messages import RoleSwitchCommand
 from ..spec import ir
@@ -62,6 +63,7 @@ class Context:
         self.limit = spec.fault_response.l1.power_cycle_limit
         self.l3_status = spec.fault_response.l3.status
         self.subsystems = spec.fault_response.l1.subsystems
+        self.concrete = _Concrete(spec)
 
 
 def _fmt(x, s) -> str:
@@ -70,12 +72,31 @@ def _fmt(x, s) -> str:
 
 # ---------------------------------------------------------------- invariants: (ctx, world) -> message
 
+class _Concrete:
+    """What prove's definitions read of a model (``spec``, ``ops``), with concrete values."""
+
+    def __init__(self, spec: ir.Spec):
+        from ..semantics.ops import PyOps
+        self.spec = spec
+        self.ops = PyOps()
+
+
+class _Frame:
+    def __init__(self, members: list[dict]):
+        self.members = members
+
+
 def _power_cycles(ctx: Context, world) -> str | None:
+    """prove's definition of fr.power_cycle_bounded (verify.properties), on concrete values."""
+    from ..verify.properties import BY_NAME as PROVE
+    frame = _Frame([{"cycles": list(world.state(x).power_cycles)} for x in world.ids])
+    # typed for Z3 frames; the definition reads only ``spec``, ``ops`` and ``members``
+    invariant: Any = PROVE["fr.power_cycle_bounded"].invariant
+    if invariant(ctx.concrete, frame):
+        return None
     bad = [(x, sub, n) for x in world.ids for sub, n in zip(ctx.subsystems, world.state(x).power_cycles)
            if n > ctx.limit]
-    if bad:
-        return "; ".join(f"{x} power cycled {sub} {n} times (limit {ctx.limit})" for x, sub, n in bad)
-    return None
+    return "; ".join(f"{x} power cycled {sub} {n} times (limit {ctx.limit})" for x, sub, n in bad)
 
 
 # ---------------------------------------------------------------- step properties: (ctx, obs) -> message

@@ -48,8 +48,11 @@ class Property:
 # ---------------------------------------------------------------- invariants
 
 def _power_cycles(M: FormationModel, f: Frame):
-    limit = M.spec.fault_response.l1.power_cycle_limit
-    return z3.And(*[c <= limit for m in f.members for c in m["cycles"]])
+    """Written over ``M.ops``: Z3 terms here, plain values when the fuzzer evaluates the same
+    definition on the running agents (:mod:`visors_logic.fuzz.properties`)."""
+    ops = M.ops
+    limit = ops.int(M.spec.fault_response.l1.power_cycle_limit)
+    return ops.and_(*[ops.le(c, limit) for m in f.members for c in m["cycles"]])
 
 
 # ---------------------------------------------------------------- step properties
