@@ -32,7 +32,18 @@ from .test_scenario_validation import TRACE
 CODES = {
     "check": (0, 2, 3), "decide": (0, 2, 3), "prove": (0, 1, 2, 3), "sim": (0, 1, 2, 3),
     "fuzz": (0, 1, 2, 3), "generate": (0, 1, 2, 3), "schema": (0, 2, 3), "report": (0, 1, 2, 3),
+    "fleet": (0, 1, 2, 3),
 }
+FLEET = VISORS.parent.parent / "scenarios" / "aff" / "noiseless_centres.yaml"
+
+
+def failing_fleet(tmp_path):
+    path = tmp_path / "fleet_fail.yaml"
+    path.write_text("kind: fleet\nname: f\nduration_s: 40\nspacecraft: 2\n"
+                    "expect: {max_rms_formation_error_m: 1.0e-9}\n")
+    return path
+
+
 DECIDE = ["--role", "passive", "--mode", "science", "--regime", "autonomous_nominal"]
 
 
@@ -91,6 +102,9 @@ CASES = {
                     "unknown property"),
     ("schema", 0): (lambda t, c: ["schema", "--out", t / "schemas"], "wrote"),
     ("schema", 2): (lambda t, c: ["schema", "--out", _a_file(t)], "not a directory"),
+    ("fleet", 0): (lambda t, c: ["fleet", "--check", FLEET], "is valid"),
+    ("fleet", 1): (lambda t, c: ["fleet", failing_fleet(t)], "FAIL"),
+    ("fleet", 2): (lambda t, c: ["fleet", t / "missing.yaml"], "not found"),
 }
 
 # command -> (module attribute to break, argv)
@@ -103,6 +117,7 @@ BREAK = {
     "generate": ("visors_logic.codegen.generate.generate", ["generate", VISORS, "--out", None]),
     "schema": ("visors_logic.spec.schema.schema_text", ["schema", "--out", None]),
     "report": ("visors_logic.report.html.render", ["report", VISORS, "--only", "l2.complete", "--out", None]),
+    "fleet": ("visors_logic.fleet.sim.run", ["fleet", FLEET]),
 }
 
 
