@@ -61,3 +61,14 @@ def test_a_member_that_stops_correcting_is_detected_and_two_break_the_formation(
     # Two faults: "the formation will break", seen in the centre cost of Eq. 13.
     two = run(FleetConfig(duration_s=12 * 3600, faults=[Fault(1, 600.0), Fault(3, 600.0)], **base)).summary()
     assert two["formation_break_s"] == two["formation_break_s"]
+
+
+def test_fault_campaign_counts_detections_and_false_alarms():
+    from visors_logic.fleet.campaign import fault_campaign
+
+    base = FleetConfig(n=4, dim=2, duration_s=1800.0, tick_s=4.0, schedule="round_robin")
+    out = fault_campaign(base, [1, 2], fault_at_s=300.0, kind="no_correction", clean_runs=True)
+    assert out["runs"] == 4 and out["faulty_runs"] == 2
+    assert out["detected"] + out["missed"] == 2
+    assert out["healthy_member_hours"] == (3 * 2 + 4 * 2) * 0.5
+    assert out["false_alarms"] == 0
