@@ -6,7 +6,9 @@ For N = 2, 4, 8, 16 spacecraft in 3D about Sun-Earth/Moon L2 (CRTBP truth, Eq. 1
 1 s RK4 ticks, 0.25 Hz AFF, every member's EIF, centre, controller and monitor in the loop,
 round-robin schedules), the wall time of one simulated hour (``--quick``: a tenth of an hour,
 scaled), and as the baseline measured in the same run the bare truth propagation of the same
-N bodies over the same hour (the RK4 of Eq. 1 alone). ``ratio`` = closed loop / baseline.
+N bodies over the same hour (the RK4 of Eq. 1 alone, the least of three thirds of an hour).
+``ratio`` = closed loop / baseline; ``truth_share_inside_loop`` = the truth's share of the
+closed loop's own wall time (a baseline immune to the load changing between measurements).
 Also the cost of one filter update per member (predict, Eqs. 9-10, and one measurement,
 Eqs. 11-12) of the single-member :class:`InformationFilter`, against N (single-threaded BLAS,
 as in the loop, and with numpy's default threads), and the wall time of
@@ -77,13 +79,14 @@ def main() -> None:
         t0 = time.perf_counter()
         res = run(cfg)
         loop = (time.perf_counter() - t0) * scale
-        with _one_blas_thread():
-            base = bare_truth(n, seconds) * scale
+        with _one_blas_thread():  # min of 3 thirds: the least-disturbed estimate on a shared machine
+            base = min(bare_truth(n, seconds / 3) for _ in range(3)) * 3 * scale
             upd = filter_update_us(n)
         upd_threads = filter_update_us(n, 50)
         case = {"n": n, "closed_loop_s_per_sim_hour": round(loop, 3), "bare_truth_s_per_sim_hour": round(base, 3),
                 "ratio_closed_loop_vs_truth": round(loop / base, 2), "filter_update_us": round(upd, 1),
                 "filter_update_us_default_blas_threads": round(upd_threads, 1),
+                "truth_share_inside_loop": round(res.truth_wall_s / res.wall_s, 3),
                 "rms_formation_error_m": round(res.rms_formation_error(), 3)}
         out["cases"].append(case)
         print(json.dumps(case), flush=True)
