@@ -154,7 +154,12 @@ def main(argv: list[str] | None = None) -> int:
     from visors_logic.adapters.isl import LinkOptions
     opts = LinkOptions(drop_probability=a.link_drop, delay_probability=a.link_delay,
                        duplicate_probability=a.link_duplicate, reorder_probability=a.link_reorder)
-    sim, objects, modules, recorders, link, chief = build(spec, a.seed, a.burn_mode, link_options=opts)
+    from visors_logic.adapters.isl import LinkOptionError
+    try:
+        sim, objects, modules, recorders, link, chief = build(spec, a.seed, a.burn_mode, link_options=opts)
+    except LinkOptionError as exc:
+        print(f"basilisk_pair: error: {exc}", file=sys.stderr)
+        return 2
     sim.InitializeSimulation()
     end = a.hours * 3600.0
     marks = sorted({FAULT_AT_S, FAULT_AT_S + 600.0, end})

@@ -81,3 +81,18 @@ def test_role_messages_in_flight_never_exceed_capacity(drop):
             link.send(float(t), "dsc", [])
             received += len(link.receive(float(t), "osc"))
         assert received == 200
+
+
+def test_a_forbidden_option_names_the_spec_line(repo):
+    """The design that only drops (verification/designs): asking it to duplicate is bad input
+    (exit 2) located at its assumptions.yaml link section."""
+    from visors_logic.errors import EXIT_BAD_INPUT, exit_code
+    from visors_logic.spec.load import load_spec
+
+    spec = load_spec(repo / "verification" / "designs" / "no_epochs_dropping_link")
+    assert not spec.link.duplicate
+    with pytest.raises(LinkOptionError) as err:
+        IslLink(spec.link, MEMBERS, LinkOptions(duplicate_probability=0.1))
+    assert f"assumptions.yaml:{spec.link.loc.line}" in str(err.value)
+    assert exit_code(err.value) == EXIT_BAD_INPUT
+    IslLink(spec.link, MEMBERS, LinkOptions(drop_probability=0.1))  # what it allows is accepted

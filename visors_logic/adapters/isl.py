@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import BadInput
 from ..runtime.messages import carries_role
 from ..spec import ir
 
@@ -43,8 +44,10 @@ def is_role_message(message: Any) -> bool:
     return carries_role(message) or type(message).__name__ == "RoleSwitchFlag"
 
 
-class LinkOptionError(ValueError):
-    """The link options ask for a misbehaviour the spec's link (assumptions.yaml) does not allow."""
+class LinkOptionError(BadInput, ValueError):
+    """The link options ask for a misbehaviour the spec's link (assumptions.yaml) does not allow
+    (exit 2 from a command). Remedy: drop that option, or allow the misbehaviour in the spec's
+    ``link`` section and prove the spec again."""
 
 
 @dataclass(frozen=True)
