@@ -15,8 +15,14 @@ its thrust-limited controller when its local error leaves the ellipsoid
 * ``leader_follower``: member ``leader`` never maneuvers (q = infinity); every follower senses
   the leader only and uses it alone as its centre.
 
-``weighting``: ``identity`` (W_i = I, "unweighted") or ``information`` (W_i = Y_i, "weighted",
-Q_i of Eq. 19 with ``q``). Faults (item 5 of issue 12): ``no_correction`` (the member stops
+``weighting``: ``identity`` (W_i = I, "unweighted"), ``information`` (W_i = Y_i, "weighted",
+Q_i of Eq. 19 with ``q``; diverges in closed loop, see :mod:`.centre`) or
+``information_decoupled`` (Y_i without its position-velocity cross terms). With ``fixed``
+sensors a member's centre uses the remotes it senses only (Section III.A: unobserved states
+carry no information and "may be reduced"). Seconds per simulated hour (3D, CRTBP, shared
+machine under load, ``benchmarks/bench_fleet.py``): 7 (N = 2), 10 (4), 15 (8), 71 (16).
+
+Faults (item 5 of issue 12): ``no_correction`` (the member stops
 maneuvering and broadcasts no maneuver, still transmitting its AFF signal) and
 ``stuck_thrusters`` (it still plans and broadcasts maneuvers that do not happen).
 
