@@ -21,9 +21,11 @@ def spec():
     return load_spec(ROOT / "spec" / "visors")
 
 
-def _compare(spec, name, dynamics):
+def _compare(spec, name, dynamics, link=None):
     sc = load_scenario(SCEN / f"{name}.yaml", spec)
     sc.dynamics = dynamics
+    if link is not None:
+        sc.link = link
     ref_sim = Simulation(sc, spec, event_stepping=False)
     ref = ref_sim.run()
     sim = Simulation(sc, spec, event_stepping=True)
@@ -51,3 +53,15 @@ def test_event_stepping_equals_1hz_on_every_scenario(spec, name):
 def test_event_stepping_equals_1hz_on_the_truth_plant(spec):
     ticks_1hz, ticks = _compare(spec, "conops1_xlink_fault", "truth")
     assert ticks < ticks_1hz / 3
+
+
+@pytest.mark.parametrize("name,link", [
+    ("fm04_isl_fault_active", {"loss_probability": 0.3}),
+    ("conops1_xlink_fault", {"loss_probability": 0.5, "duplicate_probability": 0.2, "reorder_probability": 0.2}),
+    # 97 % loss: the time since the last message crosses FD's 2 min inside would-be skips, and a
+    # state of health with new content arrives only late (both end a skip: _fast_forward_random)
+    ("planner_fail_active", {"loss_probability": 0.97}),
+])
+def test_event_stepping_equals_1hz_over_a_random_link(spec, name, link):
+    ticks_1hz, ticks = _compare(spec, name, "roe", link)
+    assert ticks < ticks_1hz / 10

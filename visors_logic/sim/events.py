@@ -22,8 +22,9 @@ and only the GNC part of the engine's step runs. The navigation measurements and
 orbit_reached checks of a Transfer are flown inside the skip itself (_fly_slots); a check that
 succeeds queues its event and ends the skip, so the agents tick the next second. A 24 h nominal
 campaign ticks the agents 28 times (the 1 Hz reference: 172,802; benchmarks/bench_sim.py).
-A link with random misbehaviour (loss, duplicates, reordering) is not predictable: then every
-second is ticked.
+A link with random misbehaviour (loss, duplicates, reordering) draws from the simulation's
+random stream for every message: its skips fly the link second by second (the agents' quiet
+ticks are still not run, _fast_forward_random).
 
 Exactness is tested against the 1 Hz run (Simulation(..., event_stepping=False)) on every
 scenario: same decisions and events at the same seconds, same timelines, burns, link statistics
@@ -31,6 +32,7 @@ and trajectories (tests/sim/test_events.py).
 """
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import replace
 
@@ -95,8 +97,6 @@ class EventStepper:
                 self.key[m] = key
                 self.last_msg[m] = out.messages[0] if out.messages else None
         link = sim.link
-        if not link.predictable:
-            return none
         if any(q < link.delay + 1 for q in self.quiet.values()):
             return none
         t = float(step)
@@ -308,32 +308,129 @@ class EventStepper:
             if soonest > s:
                 s = slot_at_or_after(soonest)
                 continue
-            revisit = math.inf
-            did = False
-            for ms in members:
-                last_rx = float(s) if receives[ms.id] else ms.last_rx
-                degraded = "nav_diverged" in ms.faults or s - last_rx > NAV_LINK_TIMEOUT_S
-                if ms.nav.measurement_due(float(s), degraded):
-                    ms.nav.update(float(s), sim.plant.mean_roe(float(s)), sim.plant.model_at(float(s)))
-                    did = True
-            if any(ms.agent.state.app_running and ms.risk.due(float(s), ms.nav.sigma) for ms in members):
-                if did:
-                    changes.append((float(s), *(ms.nav.sigma for ms in members)))
-                return int(s), "gnc", changes
-            fired = False
-            if s % 60.0 == 0.0:
-                for ms in checking:
-                    moved = ms.nav.t < s
-                    sim._gnc_events(ms, float(s), sim._events)
-                    did = did or moved
-                    if moved:
-                        revisit = s + NAV_SLOT_S
-                    fired = fired or bool(ms.events)
+            outcome, moved = self._slot(s, {ms.id: float(s) if receives[ms.id] else ms.last_rx for ms in members},
+                                        checking, changes)
+            revisit = s + NAV_SLOT_S if moved else math.inf
+            if outcome:
+                return int(s), outcome, changes
+            s += NAV_SLOT_S
+        return t_end, "done", changes
+
+    def _slot(self, s: float, last_rx: dict, checking: list, changes: list) -> tuple[str, bool]:
+        """The GNC duties of navigation slot s inside a skip, in the engine's order (per member:
+        measurement, GNC-046 due?, GNC events): ("gnc" | "tick" | "", whether a check moved a
+        filter without a measurement). ``last_rx``: each member's last reception at s."""
+        from .engine import NAV_LINK_TIMEOUT_S
+        sim = self.sim
+        members = list(sim.members.values())
+        did = moved = False
+        for ms in members:
+            degraded = "nav_diverged" in ms.faults or s - last_rx[ms.id] > NAV_LINK_TIMEOUT_S
+            if ms.nav.measurement_due(float(s), degraded):
+                ms.nav.update(float(s), sim.plant.mean_roe(float(s)), sim.plant.model_at(float(s)))
+                did = True
+        if any(ms.agent.state.app_running and ms.risk.due(float(s), ms.nav.sigma) for ms in members):
             if did:
                 changes.append((float(s), *(ms.nav.sigma for ms in members)))
-            if fired:
-                return int(s), "tick", changes
-            s += NAV_SLOT_S
+            return "gnc", False
+        fired = False
+        if s % 60.0 == 0.0:
+            for ms in checking:
+                m = ms.nav.t < s
+                sim._gnc_events(ms, float(s), sim._events)
+                did, moved = did or m, moved or m
+                fired = fired or bool(ms.events)
+        if did:
+            changes.append((float(s), *(ms.nav.sigma for ms in members)))
+        return ("tick" if fired else ""), moved
+
+    @staticmethod
+    def _news(ms, q, t: float) -> bool:
+        """Whether the messages the member receives at t change its telemetry database (a lossy
+        link may bring a state of health with new content only now): the runtime's own receive
+        on a copy, compared channel by channel (the time since the last message aside)."""
+        db = ms.agent.db
+        probe = copy.copy(db)
+        probe.values = dict(db.values)
+        for due, message in q:
+            if due > t:
+                break
+            probe.receive(message, t)
+        return any(v != db.values.get(k) for k, v in probe.values.items() if k != "time_since_remote_msg_s")
+
+    def _fast_forward_random(self, step: int, t_end: int, next_nav: float) -> tuple[int, str, list]:
+        """The skip over a link with random misbehaviour (loss, duplicates, reordering): its
+        draws come from the simulation's random stream in sending order, so it is flown second by
+        second exactly as the 1 Hz loop does it (receptions, then the state-of-health sends of the
+        quiet agents), without the ticks. What the link does decides the time since the last
+        remote message: the FD conditions that read it are re-evaluated every second, and the
+        skip stops before a second at which one would change (the engine ticks it). The 10 s
+        slots are flown on the way (_slot). Returns (second reached, outcome, sigma changes) as
+        _fly_slots; "stop": tick reached + 1."""
+        sim = self.sim
+        link = sim.link
+        members = list(sim.members.values())
+        changes: list = []
+        checking = [ms for ms in members if self._transfer_checks(ms)]
+        since = "time_since_remote_msg_s"
+        readers = (self._readers or {}).get(since, ())
+        if any(sim.spec.monitors[i].conditions[j].channel != since for i, j in readers):
+            self._counters(step, step)
+            return step, "stop", changes  # a condition mixing it with other channels: tick
+        probes = {}
+        for ms in members:
+            agent = ms.agent
+            if agent.state.app_running and since in agent.db.values:
+                env = dict(agent.db.values)
+                env.update(agent.statuses)
+                fd = agent.fd
+                conds = [(fd._monitors[i][3][j][0], fd._runs[i][j] > 0) for i, j in readers]
+                probes[ms.id] = (env, conds)
+        slot = (next_nav if next_nav > step
+                else next_nav + NAV_SLOT_S * math.ceil((step + 1 - next_nav) / NAV_SLOT_S - 1e-12))
+        # radio states and outages only change at the skip's bounds: fixed for the whole skip
+        out = link.out(float(step + 1))
+        radio = {ms.id: sim._radio_ok(ms) for ms in members}
+        other = {ms.id: sim.meanings.other(ms.id) for ms in members}
+        senders = [ms for ms in members if self._sends(ms)]
+        # what the queued states of health say is the same in all of them (quiet_until): once a
+        # member got one in this skip, the later ones bring nothing new
+        fresh = {ms.id: True for ms in members}
+        for s in range(step + 1, t_end + 1):
+            t = float(s)
+            # would the reception at s change an FD condition on the time since the last message?
+            for ms in members:
+                if ms.id not in probes:
+                    continue
+                q = link.queues[ms.id]
+                gets = bool(q) and q[0][0] <= t and radio[ms.id] and not out
+                last = t if gets else ms.agent.db.last_remote_time
+                env, conds = probes[ms.id]
+                env[since] = max(0.0, t - last)
+                if any(bool(fn(env)) != held for fn, held in conds) or (gets and fresh[ms.id]
+                                                                         and self._news(ms, q, t)):
+                    self._counters(step, s - 1)
+                    return s - 1, "stop", changes
+            for ms in members:
+                inbox = link.receive(t, ms.id, radio[ms.id])
+                if inbox:
+                    ms.last_rx = t
+                    fresh[ms.id] = False
+                    if ms.agent.state.app_running:
+                        for message in inbox:
+                            ms.agent.db.receive(message, t)
+            for ms in senders:
+                ms.agent.seq += 1
+                message = copy.copy(self.last_msg[ms.id])
+                object.__setattr__(message, "seq", ms.agent.seq)  # (a frozen message: a new copy)
+                link.send(t, ms.id, other[ms.id], [message], radio[ms.id])
+            if t == slot:
+                slot += NAV_SLOT_S
+                outcome, _ = self._slot(t, {ms.id: ms.last_rx for ms in members}, checking, changes)
+                if outcome:
+                    self._counters(step, s)
+                    return s, outcome, changes
+        self._counters(step, t_end)
         return t_end, "done", changes
 
     def fast_forward(self, step: int, t_end: int, next_nav: float = math.inf,
@@ -346,6 +443,15 @@ class EventStepper:
         # a GNC-only second's own slot duties come after its guidance (a burn first), as in
         # the 1 Hz loop: its section 5 flies them
         fly_to = t_end - 1 if gnc_only else t_end
+        if not self.sim.link.predictable:
+            reached, outcome, changes = self._fast_forward_random(step, fly_to, next_nav)
+            if outcome == "done" and gnc_only:
+                # the GNC-only second's own link traffic (its slot duties come after its guidance)
+                reached, outcome, more = self._fast_forward_random(reached, t_end, math.inf)
+                changes += more
+                if outcome == "done":
+                    return reached, True, changes
+            return reached, outcome == "gnc", changes
         reached, outcome, changes = self._fly_slots(step, fly_to, next_nav)
         if outcome == "gnc":
             gnc_only = True
@@ -360,7 +466,6 @@ class EventStepper:
         sim = self.sim
         link = sim.link
         n = t_end - step
-        self.skipped += n
         d = link.delay
         members = list(sim.members.values())
         seq0 = {ms.id: ms.agent.seq for ms in members}
@@ -400,7 +505,15 @@ class EventStepper:
                 other.last_rx = last[0]
                 if other.agent.state.app_running:
                     other.agent.db.receive(last[1], last[0])
-        for ms in members:
+        self._counters(step, t_end)
+
+    def _counters(self, step: int, t_end: int) -> None:
+        """What quiet ticks step + 1 .. t_end leave in the agents besides the link: the telemetry
+        of the last one, the FD persistence runs, the time since the last remote message."""
+        sim = self.sim
+        n = t_end - step
+        self.skipped += n
+        for ms in sim.members.values():
             agent = ms.agent
             # the telemetry the last skipped tick would have written (unchanged channels: nothing)
             changed = sim._telemetry(ms, float(t_end))
