@@ -20,10 +20,10 @@ Each update also records the normalised innovation squared NIS = nu^T S^-1 nu wi
 S = C P C^T + R, per remote: the input of the innovation monitor (:mod:`.monitor`).
 
 Cost per update (predict + one measurement, 3D), ``benchmarks/bench_fleet.py`` on the shared
-2-core machine under load: 0.55 ms (N = 2), 0.86 ms (4), 1.1 ms (8), 2.5 ms (16, a 90 x 90
-information matrix) with single-threaded BLAS; 65 ms for N = 16 with numpy's default BLAS
-threads (hence :func:`visors_logic.fleet.sim.run` pins BLAS to one thread). The one inversion
-of Eq. 10 is O(N^3); the rest is O(N^2) per member.
+2-core machine (results/fleet.json): 0.12 ms (N = 2), 0.14 ms (4), 0.47 ms (8), 1.7 ms (16, a
+90 x 90 information matrix) with single-threaded BLAS; 41 ms for N = 16 with numpy's default
+BLAS threads (65 ms when the machine was busier), hence :func:`visors_logic.fleet.sim.run`
+pins BLAS to one thread. The one inversion of Eq. 10 is O(N^3); the rest is O(N^2) per member.
 """
 from __future__ import annotations
 

@@ -19,8 +19,9 @@ its thrust-limited controller when its local error leaves the ellipsoid
 Q_i of Eq. 19 with ``q``; diverges in closed loop, see :mod:`.centre`) or
 ``information_decoupled`` (Y_i without its position-velocity cross terms). With ``fixed``
 sensors a member's centre uses the remotes it senses only (Section III.A: unobserved states
-carry no information and "may be reduced"). Seconds per simulated hour (3D, CRTBP, shared
-machine under load, ``benchmarks/bench_fleet.py``): 7 (N = 2), 10 (4), 15 (8), 71 (16).
+carry no information and "may be reduced"). Seconds per simulated hour (3D, CRTBP, 1 s
+ticks, shared 2-core machine, ``benchmarks/bench_fleet.py``, results/fleet.json): 5.9 (N = 2),
+5.3 (4), 7.9 (8), 29.9 (16); the truth propagation is 67%, 65%, 57% and 22% of it.
 
 Faults (item 5 of issue 12): ``no_correction`` (the member stops
 maneuvering and broadcasts no maneuver, still transmitting its AFF signal) and
