@@ -6,8 +6,11 @@ Same names, same meaning:
   over the same observables (:mod:`visors_logic.verify.observe`), evaluated here with concrete
   values on the runtime states and the link's contents after every tick (``always``) and on
   every tick's before/after pair (``step``);
-* the built-in ones below read what the runtime observes of a tick (FR decisions, inputs) and
-  mirror :mod:`visors_logic.verify.properties` check for check.
+* of the built-in ones, ``fr.power_cycle_bounded`` and ``fr.l3_preempts`` are prove's own
+  functions (:mod:`visors_logic.verify.properties`, written over ``ops``) evaluated here on
+  concrete values; ``fr.one_level_per_call`` is still a second, concrete check of the same
+  statement (it reads the runtime's Decision and the tick's effects, which the formation
+  model's decision record does not hold).
 
 The ghost CAM counter (``<m>.cams``) is kept by the world exactly like the formation model's:
 +1 on every autonomous mode change into Escape, reset to 0 on entry into a ground-controlled
@@ -73,17 +76,21 @@ def _fmt(x, s) -> str:
 # ---------------------------------------------------------------- invariants: (ctx, world) -> message
 
 class _Concrete:
-    """What prove's definitions read of a model (``spec``, ``ops``), with concrete values."""
+    """What prove's definitions read of a model (``spec``, ``ops``, ``enc``), with concrete
+    values: the same functions, evaluated on the running agents."""
 
     def __init__(self, spec: ir.Spec):
+        from ..semantics.member import MemberEncoding
         from ..semantics.ops import PyOps
         self.spec = spec
         self.ops = PyOps()
+        self.enc = MemberEncoding(spec, self.ops)
 
 
 class _Frame:
-    def __init__(self, members: list[dict]):
+    def __init__(self, members: list[dict], inputs: list[dict] | None = None):
         self.members = members
+        self.inputs = inputs or []
 
 
 def _power_cycles(ctx: Context, world) -> str | None:
@@ -130,15 +137,26 @@ def _one_level(ctx: Context, ob) -> str | None:
 
 
 def _l3_preempts(ctx: Context, ob) -> str | None:
+    """prove's definition of fr.l3_preempts (verify.properties) on this member's FR call: the
+    call's diagnosis and regime, and its decision, as the formation model names them (the other
+    member made no call here)."""
     call = ob.fr_call
     if call is None:
         return None
+    from ..verify.properties import BY_NAME as PROVE
     statuses, regime = call.get("statuses", {}), call.get("regime")
     d = ob.out.decision
-    if statuses.get(ctx.l3_status) and regime in ctx.fr_regimes and d.level != "L3":
-        return (f"{ob.id}: {ctx.l3_status} in the {regime} regime answered at level {d.level} "
-                f"({d.rule or d.reason})")
-    return None
+    enc = ctx.concrete.enc
+    ran = {"fr_ran": True, "fr_regime": regime, "decision": {"level": d.level or enc.lvl("none")}}
+    idle = {"fr_ran": False, "fr_regime": regime, "decision": {"level": enc.lvl("none")}}
+    full = {s.id: bool(statuses.get(s.id, s.polarity == "working")) for s in ctx.spec.statuses}
+    frame = _Frame([], [{"statuses": full}, {"statuses": full}])
+    # typed for Z3 frames; the definition reads only ``spec``, ``ops``, ``enc`` and the above
+    step: Any = PROVE["fr.l3_preempts"].step
+    if step(ctx.concrete, frame, frame, [ran, idle]):
+        return None
+    return (f"{ob.id}: {ctx.l3_status} in the {regime} regime answered at level {d.level} "
+            f"({d.rule or d.reason})")
 
 
 CHECKS = {

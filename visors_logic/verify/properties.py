@@ -124,16 +124,18 @@ def _one_level(M: FormationModel, f: Frame, g: Frame, outs):
 
 
 def _l3_preempts(M: FormationModel, f: Frame, g: Frame, outs):
-    enc = M.enc
+    """Written over ``M.ops``: Z3 terms here, plain values when the fuzzer evaluates the same
+    definition on an FR call of the running agents (:mod:`visors_logic.fuzz.properties`)."""
+    enc, ops = M.enc, M.ops
     status = M.spec.fault_response.l3.status
     parts = []
     for x in MEMBERS:
         # An FR call that runs (FD reported a changed diagnosis to running software), with the
         # regime the member is in at that point of the step.
-        risk = z3.And(outs[x]["fr_ran"], f.inputs[x]["statuses"][status],
-                      enc.is_one_of(outs[x]["fr_regime"], enc.fr_regimes, enc.regime_c))
-        parts.append(z3.Implies(risk, outs[x]["decision"]["level"] == enc.lvl("L3")))
-    return z3.And(*parts)
+        risk = ops.and_(outs[x]["fr_ran"], f.inputs[x]["statuses"][status],
+                        enc.is_one_of(outs[x]["fr_regime"], enc.fr_regimes, enc.regime_c))
+        parts.append(ops.or_(ops.not_(risk), ops.eq(outs[x]["decision"]["level"], enc.lvl("L3"))))
+    return ops.and_(*parts)
 
 
 def _table(method: str):
