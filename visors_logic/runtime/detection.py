@@ -54,6 +54,12 @@ class FaultDetector:
             k += 1
         return k
 
+    def timer_running(self) -> bool:
+        """Whether some condition is true but not yet held for its persistence (its next samples
+        can change the diagnosis even if the telemetry does not)."""
+        return any(0 < r < needed for (_s, _w, _a, conds), runs in zip(self._monitors, self._runs)
+                   for (_fn, needed), r in zip(conds, runs))
+
     def reset(self) -> None:
         """Forget persistence history (app restart)."""
         self._runs = [[0] * len(conds) for (_, _, _, conds) in self._monitors]

@@ -38,7 +38,6 @@ from dataclasses import replace
 
 from ..runtime.messages import StateOfHealth
 
-_EPS = 1e-9
 NAV_SLOT_S = 10.0
 
 
@@ -222,10 +221,7 @@ class EventStepper:
             return  # unchanged since the last real tick (a skip never starts with a timer running)
         for m, ms in sim.members.items():
             fd = ms.agent.fd
-            self._timer[m] = ms.agent.state.app_running and any(
-                r > 0 and (r - 1) * fd.period + _EPS < persistence
-                for (_s, _w, _a, conds), runs in zip(fd._monitors, fd._runs)
-                for (_fn, persistence), r in zip(conds, runs))
+            self._timer[m] = ms.agent.state.app_running and fd.timer_running()
 
     def _inputs_unchanged(self, s: int) -> bool:
         """At second s (with the telemetry the sim will write then), every FD condition is as true
