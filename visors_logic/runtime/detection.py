@@ -37,14 +37,24 @@ class FaultDetector:
 
     def __init__(self, spec: ir.Spec):
         self.spec = spec
-        self.period = spec.fd_period_s
-        self._monitors = []
-        for m in spec.monitors:
-            status = spec.status[m.status]
-            conds = tuple((_compile(c), self._samples(c.persistence_s)) for c in m.conditions)
-            self._monitors.append((m.status, status.polarity == "working", m.combine == "and", conds))
+        self._compiled = [(m, tuple(_compile(c) for c in m.conditions)) for m in spec.monitors]
+        self.period = spec.fd_period_s  # builds the monitors (persistence in samples at this rate)
         self.healthy = {s.id: s.polarity == "working" for s in spec.statuses}
         self.reset()
+
+    @property
+    def period(self) -> float:
+        """Seconds between FD cycles (the spec's rate; a harness may run FD at another)."""
+        return self._period
+
+    @period.setter
+    def period(self, seconds: float) -> None:
+        self._period = seconds
+        self._monitors = []
+        for m, fns in self._compiled:
+            status = self.spec.status[m.status]
+            conds = tuple((fn, self._samples(c.persistence_s)) for fn, c in zip(fns, m.conditions))
+            self._monitors.append((m.status, status.polarity == "working", m.combine == "and", conds))
 
     def _samples(self, persistence: float) -> int:
         """How many consecutive true samples a condition needs: the fewest k >= 1 with
