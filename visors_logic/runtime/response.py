@@ -18,8 +18,6 @@ from collections.abc import Mapping, Sequence
 from ..spec import ir
 from .state import NO_DECISION, Decision
 
-_L3_TO_MODE = {"escape": "escape", "switch_to_safe": "switch_to_safe", "no_mode_switch": "no_mode_switch"}
-
 
 class FaultResponder:
     """Compiled FR logic of one spec (identical on every member)."""
@@ -29,10 +27,9 @@ class FaultResponder:
         self.spec = spec
         self.order = fr.order
         self.gate_at_least = fr.offnominal_gate == "at_least"
-        self.active_role = spec.maneuvering_role
-        self.fault_response_regimes = frozenset(r.id for r in spec.regimes if r.fault_response)
-        self.offnominal_regimes = frozenset(
-            r.id for r in spec.regimes if r.fault_response and r.id != _nominal_regime(spec))
+        self.active_role = spec.facts.active_role
+        self.fault_response_regimes = frozenset(spec.facts.fr_regimes)
+        self.offnominal_regimes = frozenset(spec.facts.offnominal_regimes)
         self.l2_inputs = fr.l2.inputs
         self.l2_rows = fr.l2.rows
         self.l3_status = fr.l3.status
@@ -44,7 +41,7 @@ class FaultResponder:
         if fr.l3.active_override is not None:
             from ..spec import expr as E
             self._l3_override = (E.compile_python(fr.l3.active_override), Decision(
-                "L3", mode_response=_L3_TO_MODE[fr.l3.override_response], priority=fr.l3.priority,
+                "L3", mode_response=fr.l3.override_response, priority=fr.l3.priority,
                 rule="l3.active_override",
                 reason=f"{fr.l3.status}: {fr.l3.override_response} (active, {fr.l3.active_override_text})"))
         self._l1 = [(r.status, self.subsystem_index[r.subsystem], r.action,
@@ -56,7 +53,7 @@ class FaultResponder:
     # -- precomputation
     def _l3_decision(self, l3: ir.L3, role: str) -> Decision:
         response = l3.if_active if role == self.active_role else l3.if_passive
-        return Decision("L3", mode_response=_L3_TO_MODE[response], priority=l3.priority,
+        return Decision("L3", mode_response=response, priority=l3.priority,
                         rule="l3", reason=f"{l3.status}: {response} ({role})")
 
     def _l2_lookup(self, role: str) -> list[Decision]:
@@ -132,11 +129,3 @@ class FaultResponder:
                         decision.subsystem_action, decision.priority, decision.rule, gated=True,
                         reason=f"{decision.reason}: held back, priority {decision.priority} "
                                f"below the episode's {episode_priority}")
-
-
-def _nominal_regime(spec: ir.Spec) -> str | None:
-    """The autonomous regime that a fault response leaves (source of the 'fault_response' edge)."""
-    for t in spec.regime_transitions:
-        if t.trigger == "fault_response":
-            return t.source
-    return None

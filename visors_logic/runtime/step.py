@@ -42,16 +42,6 @@ from .modes import ModeTable
 from .response import FaultResponder
 from .state import AgentState, Decision, StepInputs, StepOutputs
 
-# The identifiers the papers' tables use; the spec's declared meanings replace them
-# (semantics.member.mode_response_triggers / app_status).
-MODE_RESPONSE_TRIGGER = {
-    "switch_to_safe": "fr_switch_to_safe",
-    "revert_to_standby": "fr_revert_to_standby",
-    "escape": "fr_escape",
-}
-APP_STATUS = "fsw_app_local"
-REQUIRED_STATUSES = (APP_STATUS,)
-
 
 class RuntimeBuildError(BadInput, ValueError):
     """The spec lacks something the runtime needs (reported before any machine runs)."""
@@ -75,8 +65,8 @@ class Runtime:
         self.responder = FaultResponder(spec)
         self.member.table = self.responder
         self.modes = ModeTable(spec)
-        self.active = spec.maneuvering_role
-        self.passive = spec.non_maneuvering_role
+        self.active = spec.facts.active_role
+        self.passive = spec.facts.passive_role
         self.accept_guard = E.compile_python(spec.role_switch.accept_when)
         self.bus_edges = {(t.source, t.trigger): t for t in spec.bus.transitions}
         self.regime_edges = {(t.source, t.trigger): t for t in spec.regime_transitions}
@@ -84,8 +74,8 @@ class Runtime:
         self.variables_initial = tuple(v.initial for v in spec.variables)
         self.var_ids = tuple(v.id for v in spec.variables)
         self.var_index = {v: i for i, v in enumerate(self.var_ids)}
-        self.maneuvering_modes = frozenset(m.id for m in spec.modes if m.maneuvers)
-        self.autonomous_regimes = frozenset(r.id for r in spec.regimes if r.autonomous_transitions)
+        self.maneuvering_modes = frozenset(spec.facts.maneuvering_modes)
+        self.autonomous_regimes = frozenset(spec.facts.autonomous_regimes)
         fr = spec.fault_response
         self.auto_switch = fr.auto_switch
         self.auto_guard = E.compile_python(fr.auto_switch.when) if fr.auto_switch else None
