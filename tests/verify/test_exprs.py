@@ -3,8 +3,8 @@ import z3
 from hypothesis import given, settings, strategies as st
 
 from visors_logic.spec import expr as E
-from visors_logic.verify.exprs import interpret, z3_vars
-from visors_logic.verify.ops import PyOps, Z3Ops
+from visors_logic.semantics.exprs import interpret, z3_vars
+from visors_logic.semantics.ops import PyOps, Z3Ops
 
 SYMBOLS = {"a": E.BOOL, "b": E.BOOL, "i": E.INT, "j": E.INT, "x": E.FLOAT,
            "m": E.enum("science", "standby", "safe")}

@@ -25,9 +25,9 @@ from spec_helpers import spec_with_properties
 
 from visors_logic.spec.load import load_spec
 from visors_logic.verify import engine
-from visors_logic.verify.encode import MemberEncoding
+from visors_logic.semantics.member import MemberEncoding
 from visors_logic.verify.observe import Observer
-from visors_logic.verify.ops import PyOps
+from visors_logic.semantics.ops import PyOps
 from visors_logic.verify.prove import Options, Prover, select
 from visors_logic.verify.replay import observe, replay
 

@@ -1,7 +1,7 @@
 """Promela backend: the formation model of :mod:`visors_logic.verify.formation` for SPIN.
 
 The model is not written by hand: it is the very transition relation Z3 proves, translated.
-:class:`~visors_logic.verify.encode.MemberEncoding` builds each member's next state as a DAG of
+:class:`~visors_logic.semantics.member.MemberEncoding` builds each member's next state as a DAG of
 terms; the formation adds the two channels, the link's constraints (``link`` in
 assumptions.yaml) and the environment assumptions; the cross-check's input abstraction
 (:mod:`visors_logic.verify.abstraction`) restricts the inputs. :class:`Translator` turns those
@@ -30,8 +30,8 @@ from dataclasses import dataclass, field
 
 import z3
 
-from ..verify.abstraction import is_role_command
 from ..semantics.ops import _SORTS
+from ..verify.abstraction import is_role_command
 from ..verify.pdr import input_terms, state_terms  # one flattening of a frame for every engine
 
 _PREFIX = "vl_"

@@ -200,9 +200,9 @@ class Checker:
     """Checks the selected properties after every tick of a World."""
 
     def __init__(self, spec: ir.Spec, runtime, props: list[FuzzProperty]):
-        from ..verify.encode import MemberEncoding
+        from ..semantics.member import MemberEncoding
+        from ..semantics.ops import PyOps
         from ..verify.observe import Observer
-        from ..verify.ops import PyOps
 
         self.ctx = Context(spec, runtime)
         self.invariants = [p for p in props if p.kind == "invariant" and p.definition is None]

@@ -131,8 +131,8 @@ def dead_conditions(spec: ir.Spec) -> list[Diagnostic]:
     expression semantics the proofs use."""
     import z3
 
-    from ..verify.exprs import interpret, z3_vars
-    from ..verify.ops import Z3Ops
+    from ..semantics.exprs import interpret, z3_vars
+    from ..semantics.ops import Z3Ops
 
     ops = Z3Ops()
     symbols = {c.id: c.type for c in spec.channels}

@@ -37,8 +37,8 @@ from typing import Any
 
 import z3
 
+from ..semantics.member import NONE
 from ..spec import ir
-from .encode import NONE
 from .formation import MEMBERS, FormationModel, Frame
 
 
@@ -117,7 +117,7 @@ def formation_inputs(spec: ir.Spec, d) -> tuple[str, ...]:
 
 def default_abstraction(spec: ir.Spec) -> Abstraction:
     """The restriction ``prove --cross-check spin`` and ``generate --backend promela`` use."""
-    from .encode import Domains
+    from ..semantics.member import Domains
     return Abstraction(inputs=formation_inputs(spec, Domains.of(spec)))
 
 

@@ -32,11 +32,11 @@ import z3
 from ..runtime.messages import RoleSwitchCommand, RoleSwitchFlag, carries_role
 from ..runtime.state import AgentState, GroundCommand, StepInputs
 from ..runtime.step import Runtime
+from ..semantics.member import NONE, MemberEncoding
+from ..semantics.ops import _SORTS, PyOps
 from ..spec import ir
 from .abstraction import Abstraction, Choice, RestrictedModel, is_role_command
-from .encode import NONE, MemberEncoding
 from .observe import Observer
-from ..semantics.ops import _SORTS, PyOps
 
 Slot = tuple[bool, int, bool]
 

@@ -28,9 +28,9 @@ from typing import Any
 import z3
 
 from ..runtime.step import Runtime
+from ..semantics.member import MemberEncoding
+from ..semantics.ops import Z3Ops
 from ..spec import ir
-from .encode import MemberEncoding
-from .ops import Z3Ops
 
 MEMBERS = (0, 1)
 

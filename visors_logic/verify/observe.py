@@ -10,6 +10,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+from ..semantics.exprs import interpret
+from ..semantics.member import MemberEncoding
 from ..spec import expr as E
 from ..spec import ir
 from ..spec.observables import (
@@ -22,8 +24,6 @@ from ..spec.observables import (
     state_symbols,
     step_symbols,
 )
-from .encode import MemberEncoding
-from .exprs import interpret
 
 Slot = tuple[Any, Any, Any]  # (valid, epoch, is_flag), as in the formation model's channels
 

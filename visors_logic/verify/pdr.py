@@ -24,7 +24,7 @@ from typing import Any
 
 import z3
 
-from .encode import MemberEncoding
+from ..semantics.member import MemberEncoding
 from .engine import Unrolling
 from .formation import FormationModel, Frame
 

@@ -25,9 +25,9 @@ from typing import Any
 
 import z3
 
+from ..semantics.member import NONE
 from ..spec import ir
 from . import tables
-from .encode import NONE
 from .formation import MEMBERS, FormationModel, Frame
 
 

@@ -15,10 +15,10 @@ from typing import Any
 from ..runtime.messages import RoleSwitchCommand, RoleSwitchFlag
 from ..runtime.state import AgentState, GroundCommand, StepInputs
 from ..runtime.step import Runtime
+from ..semantics.member import MemberEncoding
+from ..semantics.ops import PyOps
 from ..spec import ir
-from .encode import MemberEncoding
 from .observe import Observer
-from .ops import PyOps
 
 COMPARED = ("bus", "app_running", "mode", "role", "regime", "epoch")
 

@@ -11,10 +11,10 @@ from dataclasses import dataclass
 
 import z3
 
+from ..semantics.exprs import interpret, z3_vars
+from ..semantics.member import MemberEncoding
+from ..semantics.ops import Z3Ops
 from ..spec import ir
-from .encode import MemberEncoding
-from .exprs import interpret, z3_vars
-from .ops import Z3Ops
 
 
 @dataclass

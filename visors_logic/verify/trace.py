@@ -13,7 +13,7 @@ from typing import Any
 
 import z3
 
-from .encode import NONE
+from ..semantics.member import NONE
 from .formation import MEMBERS, FormationModel, Frame
 
 
