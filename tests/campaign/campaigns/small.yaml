@@ -3,7 +3,7 @@ name: small
 description: A small campaign for the tests (1 h of Science, one random fault, an outage).
 base: ../../../scenarios/visors/fm04_isl_fault_active.yaml
 spec: ../../../spec/visors
-runs: 12
+runs: 24
 seed: 5
 set:
   duration_s: 3600
