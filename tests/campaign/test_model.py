@@ -36,7 +36,7 @@ def _bad(tmp_path: Path, old: str, new: str) -> Path:
     ("choice: [isl_hw,", "choice: [isl_hww,", "unknown fault kind 'isl_hww'"),
     ("at_s: {uniform: [60, 3000]}", "at_s: {uniform: [60, 5000]}", "outside the run"),
     ("duration_s: {loguniform: [60, 2000]}", "duration_s: {loguniform: [0, 2000]}", "positive low end"),
-    ("runs: 12", "runs: many", "must be an integer"),
+    ("runs: 24", "runs: many", "must be an integer"),
     ("  navigation:", "  navigaton:", "unknown key 'navigaton'"),
     ("base: ../../../scenarios/visors/fm04_isl_fault_active.yaml", "base: nowhere.yaml", "is not found"),
     ("at_s: {uniform: [60, 3000]}", "at_s: {uniform: 60}", "must be"),
