@@ -173,7 +173,7 @@ class Recorder:
                 for origin, t in self.runtime.recorded_fires]
 
     def clear(self) -> None:
-        self.runtime.recorded_decides, self.runtime.recorded_fires = [], []
+        self.runtime.recorded_decides, self.runtime.recorded_fires, self.runtime.recorded_steps = [], [], []
 
 
 # ---------------------------------------------------------------- one tick of one member
@@ -205,6 +205,8 @@ class Observation:
     cams_before: int
     cams_after: int
     statuses: dict
+    index: int = 0        # the member's position in the world (as the formation model numbers it)
+    steps: list = field(default_factory=list)  # the definition's steps the tick ran: (before, inputs, out)
 
 
 class RuntimeCrash(Exception):
@@ -380,7 +382,8 @@ class World:
             # property that held before: the checks below skip it.
             if not (agent.state is before and out.decision is None and cams == cams_before):
                 observations[x] = Observation(x, step, before, agent.state, p, inboxes[x], out, fr_call,
-                                              list(self.recorder.fires), cams_before, cams, statuses)
+                                              list(self.recorder.fires), cams_before, cams, statuses,
+                                              self.ids.index(x), list(self.runtime.recorded_steps))
             outs[x] = out
             # FD hands FR a diagnosis only when it differs from the previous one it handed over,
             # which is the previous tick's diagnosis (FD runs only while the app runs).

@@ -6,11 +6,12 @@ Same names, same meaning:
   over the same observables (:mod:`visors_logic.verify.observe`), evaluated here with concrete
   values on the runtime states and the link's contents after every tick (``always``) and on
   every tick's before/after pair (``step``);
-* of the built-in ones, ``fr.power_cycle_bounded`` and ``fr.l3_preempts`` are prove's own
-  functions (:mod:`visors_logic.verify.properties`, written over ``ops``) evaluated here on
-  concrete values; ``fr.one_level_per_call`` is still a second, concrete check of the same
-  statement (it reads the runtime's Decision and the tick's effects, which the formation
-  model's decision record does not hold).
+* so are the built-in ones: prove's own functions (:mod:`visors_logic.verify.properties`,
+  written over ``ops``) evaluated here on concrete values - ``fr.power_cycle_bounded`` on the
+  agents' states, and the step properties that read FR decisions (``fr.one_level_per_call``,
+  ``fr.l3_preempts``, ``modes.cam_flown_when_needed``, ``modes.safe_response_executed``,
+  ``fr.no_handover_without_link``) on every step of the one step definition a tick ran: the
+  runtime *is* that definition, and records each step's state, inputs and outputs.
 
 The ghost CAM counter (``<m>.cams``) is kept by the world exactly like the formation model's:
 +1 on every autonomous mode change into Escape, reset to 0 on entry into a ground-controlled
@@ -22,7 +23,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from ..runtime.messages import RoleSwitchCommand
 from ..spec import ir
 from ..verify.observe import step_env
 
@@ -108,62 +108,46 @@ def _power_cycles(ctx: Context, world) -> str | None:
 
 # ---------------------------------------------------------------- step properties: (ctx, obs) -> message
 
-def _one_level(ctx: Context, ob) -> str | None:
-    d = ob.out.decision
-    if d is None:
+def _idle_step(ctx: Context) -> tuple[dict, dict, dict]:
+    """A member that made no FR call in a step: the other member of a two-member frame."""
+    enc, ops = ctx.concrete.enc, ctx.concrete.ops
+    decision = dict(enc._none_decision(), gated=ops.false)
+    mode = ctx.spec.mode_ids[0]
+    out = {"fr_ran": False, "executed": False, "decision": decision, "fr_regime": ctx.spec.regime_ids[0],
+           "mode_before_fr": mode, "mode_after_fr": mode}
+    healthy = {st.id: st.polarity == "working" for st in ctx.spec.statuses}
+    return {"cams": 0}, {"statuses": healthy}, out
+
+
+def _prove_step(name: str):
+    """prove's definition of the built-in step property ``name`` (verify.properties), evaluated
+    on every step of the one step definition that this member's tick ran (the runtime records
+    them: state before, inputs, outputs, as the formation model names them), the other member
+    idle. The ghost CAM counter starts from the world's count for this member."""
+
+    def check(ctx: Context, ob) -> str | None:
+        from ..verify.properties import BY_NAME as PROVE
+        step: Any = PROVE[name].step  # typed for Z3 frames; reads spec, ops, enc and the dicts
+        idle = _idle_step(ctx)
+        me = ob.index
+        for before, inp, out in ob.steps:
+            state = dict(before, cams=before["cams"] + ob.cams_before)
+            rows = [idle, idle]
+            rows[me] = (state, inp, out)
+            frame = _Frame([r[0] for r in rows], [r[1] for r in rows])
+            if not step(ctx.concrete, frame, frame, [r[2] for r in rows]):
+                d = ob.out.decision
+                why = f" ({d.rule or d.reason})" if d is not None else ""
+                return f"{ob.id}'s step{why} violates {name} (prove's definition, on the runtime's values)"
         return None
-    problems = []
-    if d.level is None:
-        if not d.gated and (d.subsystem_action or d.role_response != "no_switch"
-                            or d.mode_response != "no_mode_switch"):
-            problems.append("no level but a response")
-        # Held back (gated) or not: nothing may be executed.
-        if any(isinstance(m, RoleSwitchCommand) for m in ob.out.messages):
-            problems.append("no level but a role-switch command was sent")
-        if any(n > o for n, o in zip(ob.after.power_cycles, ob.before.power_cycles)):
-            problems.append("no level but a subsystem was power cycled")
-    else:
-        if d.subsystem_action and d.level != "L1":
-            problems.append(f"subsystem action at level {d.level}")
-        if d.role_response != "no_switch" and d.level != "L2":
-            problems.append(f"role response {d.role_response} at level {d.level}")
-        if d.mode_response == "escape" and d.level != "L3":
-            problems.append(f"escape at level {d.level}")
-        if d.level == "L1" and (d.role_response != "no_switch" or d.mode_response != "no_mode_switch"):
-            problems.append("L1 with a role or mode response")
-    if problems:
-        return f"{ob.id}'s FR call ({d.rule or d.reason}): " + "; ".join(problems)
-    return None
+
+    return check
 
 
-def _l3_preempts(ctx: Context, ob) -> str | None:
-    """prove's definition of fr.l3_preempts (verify.properties) on this member's FR call: the
-    call's diagnosis and regime, and its decision, as the formation model names them (the other
-    member made no call here)."""
-    call = ob.fr_call
-    if call is None:
-        return None
-    from ..verify.properties import BY_NAME as PROVE
-    statuses, regime = call.get("statuses", {}), call.get("regime")
-    d = ob.out.decision
-    enc = ctx.concrete.enc
-    ran = {"fr_ran": True, "fr_regime": regime, "decision": {"level": d.level or enc.lvl("none")}}
-    idle = {"fr_ran": False, "fr_regime": regime, "decision": {"level": enc.lvl("none")}}
-    full = {s.id: bool(statuses.get(s.id, s.polarity == "working")) for s in ctx.spec.statuses}
-    frame = _Frame([], [{"statuses": full}, {"statuses": full}])
-    # typed for Z3 frames; the definition reads only ``spec``, ``ops``, ``enc`` and the above
-    step: Any = PROVE["fr.l3_preempts"].step
-    if step(ctx.concrete, frame, frame, [ran, idle]):
-        return None
-    return (f"{ob.id}: {ctx.l3_status} in the {regime} regime answered at level {d.level} "
-            f"({d.rule or d.reason})")
-
-
-CHECKS = {
-    "fr.power_cycle_bounded": ("invariant", _power_cycles),
-    "fr.one_level_per_call": ("step", _one_level),
-    "fr.l3_preempts": ("step", _l3_preempts),
-}
+STEP_BUILT_INS = ("modes.cam_flown_when_needed", "modes.safe_response_executed", "fr.no_handover_without_link",
+                  "fr.one_level_per_call", "fr.l3_preempts")
+CHECKS = {"fr.power_cycle_bounded": ("invariant", _power_cycles),
+          **{name: ("step", _prove_step(name)) for name in STEP_BUILT_INS}}
 
 
 def _text(name: str) -> str:

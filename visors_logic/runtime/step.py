@@ -85,6 +85,9 @@ class Runtime:
         self.recording = False
         self.recorded_decides: list[tuple[dict, Decision]] = []
         self.recorded_fires: list[tuple[str, ir.ModeTransition]] = []
+        # ... and every step of the definition it ran: (state before, inputs, outputs), the
+        # values prove's step properties read (so fuzz evaluates prove's own definitions)
+        self.recorded_steps: list[tuple[dict, dict, dict]] = []
         self._ground = frozenset(d.ground[1:])
         self._events = frozenset(d.events[1:])
         self._bus_events = frozenset(d.bus_events[1:])
@@ -146,12 +149,15 @@ class Runtime:
         decision: Decision | None = None
         self.ops.log = log
         if self.recording:
-            self.recorded_decides, self.recorded_fires = [], []
+            self.recorded_decides, self.recorded_fires, self.recorded_steps = [], [], []
             self.ops.fires = self.recorded_fires
         try:
             s = self.to_model(state)
             for inp in self.substeps(inputs, log):
+                before = s
                 s, out = self.member.step(s, inp)
+                if self.recording:
+                    self.recorded_steps.append((before, inp, out))
                 stopping, delegating, notice_epoch = out["notice"]
                 valid, epoch, is_flag = out["send"]
                 if stopping:

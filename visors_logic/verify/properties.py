@@ -23,8 +23,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-import z3
-
 from ..semantics.member import NONE
 from ..spec import ir
 from . import tables
@@ -63,69 +61,79 @@ def _nominal_or_safe(M: FormationModel, mode):
     return M.enc.is_one_of(mode, modes, M.enc.mode_c)
 
 
+def _implies(ops, a, b):
+    return ops.or_(ops.not_(a), b)
+
+
+# The step properties below read FR decisions and are written over ``M.ops``: Z3 terms for
+# prove, plain values when the fuzzer evaluates the same definitions on the running agents'
+# steps (visors_logic.fuzz.properties: the runtime is the same step definition, so its outputs
+# are these dicts, with concrete values).
+
 def _cam_flown_when_needed(M: FormationModel, f: Frame, g: Frame, outs):
     """An executed L3 escape response makes an active member fly the CAM (enter Escape) from a
     nominal mode or Safe, unless it already flew one in this episode."""
-    enc = M.enc
+    enc, ops = M.enc, M.ops
     parts = []
     for x in MEMBERS:
         o, d = outs[x], outs[x]["decision"]
-        asked = z3.And(o["executed"], d["level"] == enc.lvl("L3"), d["mode_resp"] == enc.mresp("escape"),
-                       _nominal_or_safe(M, o["mode_before_fr"]), f.members[x]["cams"] == 0)
-        parts.append(z3.Implies(asked, o["mode_after_fr"] == enc.mode_c(M.spec.facts.mode["escape"])))
-    return z3.And(*parts)
+        asked = ops.and_(o["executed"], ops.eq(d["level"], enc.lvl("L3")),
+                         ops.eq(d["mode_resp"], enc.mresp("escape")),
+                         _nominal_or_safe(M, o["mode_before_fr"]), ops.eq(f.members[x]["cams"], ops.int(0)))
+        parts.append(_implies(ops, asked, ops.eq(o["mode_after_fr"], enc.mode_c(M.spec.facts.mode["escape"]))))
+    return ops.and_(*parts)
 
 
 def _safe_response_executed(M: FormationModel, f: Frame, g: Frame, outs):
     """An executed Switch to Safe takes a member in a nominal mode to Safe."""
-    enc = M.enc
+    enc, ops = M.enc, M.ops
     nominal = M.spec.facts.nominal_modes
     parts = []
     for x in MEMBERS:
         o, d = outs[x], outs[x]["decision"]
-        asked = z3.And(o["executed"], d["mode_resp"] == enc.mresp("switch_to_safe"),
-                       enc.is_one_of(o["mode_before_fr"], nominal, enc.mode_c))
-        parts.append(z3.Implies(asked, o["mode_after_fr"] == enc.mode_c(M.spec.facts.safe_mode)))
-    return z3.And(*parts)
+        asked = ops.and_(o["executed"], ops.eq(d["mode_resp"], enc.mresp("switch_to_safe")),
+                         enc.is_one_of(o["mode_before_fr"], nominal, enc.mode_c))
+        parts.append(_implies(ops, asked, ops.eq(o["mode_after_fr"], enc.mode_c(M.spec.facts.safe_mode))))
+    return ops.and_(*parts)
 
 
 def _no_handover_without_link(M: FormationModel, f: Frame, g: Frame, outs):
     """Principle 2: a running member switches roles only while it hears the remote (the link
     inputs of the L2 table all working). The dying app's delegation (row 1) is the exception
     principle 5 allows, and goes through the shutdown notice, not this FR execution."""
-    enc = M.enc
+    enc, ops = M.enc, M.ops
     mirror = tables.mirror_map(M.spec)
     link = [n for n, m in mirror.items() if n == m]
     parts = []
     for x in MEMBERS:
         o, d = outs[x], outs[x]["decision"]
-        switched = z3.And(o["executed"], d["role_resp"] == enc.rresp("send_switch"))
-        parts.append(z3.Implies(switched, z3.And(*[f.inputs[x]["statuses"][n] for n in link])))
-    return z3.And(*parts)
+        switched = ops.and_(o["executed"], ops.eq(d["role_resp"], enc.rresp("send_switch")))
+        parts.append(_implies(ops, switched, ops.and_(*[f.inputs[x]["statuses"][n] for n in link])))
+    return ops.and_(*parts)
 
 
 def _one_level(M: FormationModel, f: Frame, g: Frame, outs):
-    enc = M.enc
+    enc, ops = M.enc, M.ops
     parts = []
     for x in MEMBERS:
         d = outs[x]["decision"]
         lvl = d["level"]
         parts += [
-            z3.Implies(d["act"] != enc.act(NONE), lvl == enc.lvl("L1")),
-            z3.Implies(d["role_resp"] != enc.rresp("no_switch"), lvl == enc.lvl("L2")),
-            z3.Implies(d["mode_resp"] == enc.mresp("escape"), lvl == enc.lvl("L3")),
-            z3.Implies(lvl == enc.lvl(NONE), z3.And(d["act"] == enc.act(NONE),
-                                                  d["role_resp"] == enc.rresp("no_switch"),
-                                                  d["mode_resp"] == enc.mresp("no_mode_switch"))),
-            z3.Implies(lvl == enc.lvl("L1"), z3.And(d["role_resp"] == enc.rresp("no_switch"),
-                                                  d["mode_resp"] == enc.mresp("no_mode_switch"))),
+            _implies(ops, ops.ne(d["act"], enc.act(NONE)), ops.eq(lvl, enc.lvl("L1"))),
+            _implies(ops, ops.ne(d["role_resp"], enc.rresp("no_switch")), ops.eq(lvl, enc.lvl("L2"))),
+            _implies(ops, ops.eq(d["mode_resp"], enc.mresp("escape")), ops.eq(lvl, enc.lvl("L3"))),
+            _implies(ops, ops.eq(lvl, enc.lvl(NONE)),
+                     ops.and_(ops.eq(d["act"], enc.act(NONE)), ops.eq(d["role_resp"], enc.rresp("no_switch")),
+                              ops.eq(d["mode_resp"], enc.mresp("no_mode_switch")))),
+            _implies(ops, ops.eq(lvl, enc.lvl("L1")),
+                     ops.and_(ops.eq(d["role_resp"], enc.rresp("no_switch")),
+                              ops.eq(d["mode_resp"], enc.mresp("no_mode_switch")))),
         ]
-    return z3.And(*parts)
+    return ops.and_(*parts)
 
 
 def _l3_preempts(M: FormationModel, f: Frame, g: Frame, outs):
-    """Written over ``M.ops``: Z3 terms here, plain values when the fuzzer evaluates the same
-    definition on an FR call of the running agents (:mod:`visors_logic.fuzz.properties`)."""
+    """An FR call that runs with a collision risk in a fault-response regime answers at L3."""
     enc, ops = M.enc, M.ops
     status = M.spec.fault_response.l3.status
     parts = []
