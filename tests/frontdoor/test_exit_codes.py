@@ -7,6 +7,8 @@ An internal error is provoked by making a function deep inside the command raise
 """
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from visors_logic import errors
@@ -32,15 +34,28 @@ from .test_scenario_validation import TRACE
 CODES = {
     "check": (0, 2, 3), "decide": (0, 2, 3), "prove": (0, 1, 2, 3), "sim": (0, 1, 2, 3),
     "fuzz": (0, 1, 2, 3), "generate": (0, 1, 2, 3), "schema": (0, 2, 3), "report": (0, 1, 2, 3),
-    "fleet": (0, 1, 2, 3),
+    "fleet": (0, 1, 2, 3), "campaign": (0, 1, 2, 3), "falsify": (0, 1, 2, 3),
 }
 FLEET = VISORS.parent.parent / "scenarios" / "aff" / "noiseless_centres.yaml"
+CAMPAIGN = VISORS.parent.parent / "scenarios" / "campaigns" / "visors_science_faults.yaml"
 
 
 def failing_fleet(tmp_path):
     path = tmp_path / "fleet_fail.yaml"
     path.write_text("kind: fleet\nname: f\nduration_s: 40\nspacecraft: 2\n"
                     "expect: {max_rms_formation_error_m: 1.0e-9}\n")
+    return path
+
+
+def tiny_campaign(tmp_path, min_rn_m: float) -> Path:
+    """Two 300 s runs of the nominal campaign with a short link outage; an expectation of
+    ``min_rn_m`` (1e6 m: every run fails it; 5 m: every run passes)."""
+    path = tmp_path / f"campaign_{int(min_rn_m)}.yaml"
+    base = VISORS.parent.parent / "scenarios" / "visors" / "nominal_campaign.yaml"
+    path.write_text(f"kind: campaign\nname: tiny\nbase: {base}\nruns: 2\nseed: 1\n"
+                    "set: {duration_s: 300, dynamics: roe}\n"
+                    f"expect: {{min_rn_separation_m: {min_rn_m}}}\n"
+                    "vary:\n  link_outages: {slots: 1, at_s: {uniform: [0, 200]}, duration_s: {uniform: [10, 20]}}\n")
     return path
 
 
@@ -105,6 +120,16 @@ CASES = {
     ("fleet", 0): (lambda t, c: ["fleet", "--check", FLEET], "is valid"),
     ("fleet", 1): (lambda t, c: ["fleet", failing_fleet(t)], "FAIL"),
     ("fleet", 2): (lambda t, c: ["fleet", t / "missing.yaml"], "not found"),
+    ("campaign", 0): (lambda t, c: ["campaign", tiny_campaign(t, 5.0), "--out", t / "c", "--workers", "1"],
+                      "passed 2"),
+    ("campaign", 1): (lambda t, c: ["campaign", tiny_campaign(t, 1e6), "--out", t / "c", "--workers", "1"],
+                      "failed_expectation 2"),
+    ("campaign", 2): (lambda t, c: ["campaign", t / "missing.yaml", "--out", t / "c"], "not found"),
+    ("falsify", 0): (lambda t, c: ["falsify", tiny_campaign(t, 5.0), "--budget", "2", "--out", t / "f",
+                                   "--workers", "1"], "(passed)"),
+    ("falsify", 1): (lambda t, c: ["falsify", tiny_campaign(t, 1e6), "--budget", "2", "--out", t / "f",
+                                   "--workers", "1"], "(failed_expectation)"),
+    ("falsify", 2): (lambda t, c: ["falsify", t / "missing.yaml", "--out", t / "f"], "not found"),
 }
 
 # command -> (module attribute to break, argv)
@@ -118,6 +143,8 @@ BREAK = {
     "schema": ("visors_logic.spec.schema.schema_text", ["schema", "--out", None]),
     "report": ("visors_logic.report.html.render", ["report", VISORS, "--only", "l2.complete", "--out", None]),
     "fleet": ("visors_logic.fleet.sim.run", ["fleet", FLEET]),
+    "campaign": ("visors_logic.campaign.store.Store", ["campaign", CAMPAIGN, "--out", None, "--workers", "1"]),
+    "falsify": ("visors_logic.campaign.falsify.search", ["falsify", CAMPAIGN, "--budget", "2", "--out", None]),
 }
 
 
