@@ -164,11 +164,11 @@
 
 - id: bad_enum_initial
   file: modes.yaml
-  find: "values: [science, standby], initial: science}"
-  replace: "values: [science, standby], initial: scienc}"
+  find: "values: [science, standby], initial: science, meaning: transfer_target}"
+  replace: "values: [science, standby], initial: scienc, meaning: transfer_target}"
   expect_file: modes.yaml
-  expect_at: "initial: scienc}"
-  expect_column_at: "scienc}"
+  expect_at: "initial: scienc,"
+  expect_column_at: "scienc,"
   expect_message: "initial value 'scienc' is not a enum{science, standby}"
 
 # ---------------------------------------------------------------- L2 patterns
