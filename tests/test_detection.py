@@ -239,3 +239,37 @@ def test_reset_forgets_persistence(fd, nominal):
     fd.reset()
     h = feed(fd, dict(nominal, prop_temperature_c=HOT), 60)
     assert not any(s["prop_hw_error"] for s, _ in h)
+
+
+@pytest.mark.parametrize("spec_dir", ["visors", "visors_conops2022"])
+@pytest.mark.parametrize("period", [1.0, 0.5, 2.0])
+def test_generated_cycle_equals_the_loop(repo, spec_dir, period):
+    """evaluate (the straight-line function generated per spec) against evaluate_loop (the
+    monitors as data) on telemetry that sits on, just off and far from every threshold, with
+    runs long enough for every persistence; the persistence counters must agree too."""
+    import random
+
+    spec = load_spec(repo / "spec" / spec_dir)
+    fast, loop = FaultDetector(spec), FaultDetector(spec)
+    fast.period = loop.period = period
+    rng = random.Random(7)
+    thresholds = {c.channel: [] for m in spec.monitors for c in m.conditions if c.channel}
+    for m in spec.monitors:
+        for c in m.conditions:
+            if c.channel and isinstance(c.value, (int, float)) and not isinstance(c.value, bool):
+                thresholds[c.channel].append(float(c.value))
+    values = {c.id: c.nominal for c in spec.channels}
+    faulty = set()
+    for _ in range(3000):
+        for c in spec.channels:
+            if rng.random() < 0.05:
+                if isinstance(c.nominal, bool):
+                    values[c.id] = not values[c.id]
+                elif thresholds.get(c.id):
+                    t = rng.choice(thresholds[c.id])
+                    values[c.id] = rng.choice((t, t + 0.5, t - 0.5, 3 * t + 1, c.nominal))
+        got = fast.evaluate(values)
+        assert got == loop.evaluate_loop(values)
+        assert fast._runs == loop._runs
+        faulty |= {k for k, v in got.items() if v != fast.healthy[k]}
+    assert len(faulty) >= 5, faulty  # the trace reaches many diagnoses, not only the healthy one

@@ -32,6 +32,37 @@ def _compile(c: ir.Condition) -> Callable[[Mapping[str, Any]], Any]:
     return E.compile_python(c.expr)
 
 
+def _straight_line(monitors: list, spec: ir.Spec) -> Callable:
+    """The FD cycle for these monitors as one generated Python function (the loop of
+    :meth:`FaultDetector.evaluate_loop`, unrolled: a Table 3 row becomes one comparison).
+
+    The source holds only this module's own tokens, indices and counts: channel and status ids,
+    thresholds and expression conditions are bound as values (``c3``, ``v3``, ``f3``), so no spec
+    text is ever compiled. tests/test_detection.py checks it against the loop on random traces."""
+    names: dict[str, Any] = {}
+    out = ["def evaluate(telemetry, runs):", "    env = dict(telemetry)", "    st = {}"]
+    k = 0
+    for i, ((status, working, all_of, conds), monitor) in enumerate(zip(monitors, spec.monitors)):
+        out += [f"    q = runs[{i}]", "    h = 0"]
+        for j, ((fn, needed), cond) in enumerate(zip(conds, monitor.conditions)):
+            if cond.channel and cond.compare in _OPS:
+                names[f"c{k}"], names[f"v{k}"] = cond.channel, cond.value
+                test = f"env[c{k}] {cond.compare} v{k}"
+            else:
+                names[f"f{k}"] = fn
+                test = f"f{k}(env)"
+            out += [f"    if {test}:", f"        n = q[{j}] = q[{j}] + 1", f"        if n >= {int(needed)}:",
+                    "            h += 1", "    else:", f"        q[{j}] = 0"]
+            k += 1
+        fault = f"h == {len(conds)}" if all_of else "h > 0"
+        names[f"s{i}"] = status
+        out.append(f"    st[s{i}] = env[s{i}] = {'not ' if working else ''}({fault})")
+    out.append("    return st")
+    scope: dict[str, Any] = dict(names)
+    exec(compile("\n".join(out), f"<fd of {spec.name}>", "exec"), scope)  # our own source (see the docstring)
+    return scope["evaluate"]
+
+
 class FaultDetector:
     """The FD of one member; stateful (persistence counters and the last reported diagnosis)."""
 
@@ -55,6 +86,7 @@ class FaultDetector:
             status = self.spec.status[m.status]
             conds = tuple((fn, self._samples(c.persistence_s)) for fn, c in zip(fns, m.conditions))
             self._monitors.append((m.status, status.polarity == "working", m.combine == "and", conds))
+        self._cycle = _straight_line(self._monitors, self.spec)
 
     def _samples(self, persistence: float) -> int:
         """How many consecutive true samples a condition needs: the fewest k >= 1 with
@@ -77,6 +109,11 @@ class FaultDetector:
 
     def evaluate(self, telemetry: Mapping[str, Any]) -> dict[str, bool]:
         """One FD cycle: the full diagnosis (status -> value by its polarity)."""
+        return self._cycle(telemetry, self._runs)
+
+    def evaluate_loop(self, telemetry: Mapping[str, Any]) -> dict[str, bool]:
+        """The same cycle as a loop over the monitors: the definition the generated
+        straight-line function (:func:`_straight_line`) is checked against."""
         env = dict(telemetry)
         statuses: dict[str, bool] = {}
         for (status, working, all_of, conds), runs in zip(self._monitors, self._runs):
