@@ -130,6 +130,12 @@ def mutated(tmp_path, repo, file, old, new):
     # now stays in Safe): collision risk without a CAM.
     ("modes.yaml", "{id: escape_from_safe, from: safe, to: escape,",
      "{id: escape_from_safe, from: safe, to: safe,", "modes.cam_flown_when_needed"),
+    # Switch to Safe from Standby that stays in Standby: a fault answered without the response.
+    ("modes.yaml", "{id: safe_from_standby, from: standby, to: safe, trigger: fr_switch_to_safe,",
+     "{id: safe_from_standby, from: standby, to: standby, trigger: fr_switch_to_safe,",
+     "modes.safe_response_executed"),
+    # L1 deconflicted before L3: a collision risk with a subsystem error answered at L1.
+    ("fault_response.yaml", "order: [L3, L1, L2]", "order: [L1, L3, L2]", "fr.l3_preempts"),
     # Row 2 (link lost) hands over the role: principle 2.
     ("fault_response.yaml", '{when: "10-----", if_active: no_switch,',
      '{when: "10-----", if_active: send_switch,', "fr.no_handover_without_link"),
@@ -140,3 +146,25 @@ def test_unsafe_edits_are_caught(tmp_path, repo, capsys, file, old, new, prop):
     doc = json.loads(capsys.readouterr().out)
     assert code == 1
     assert doc["properties"][0]["status"] == "violated", doc["properties"][0]
+
+
+def test_a_level_that_answers_another_level_s_response_is_caught(repo, monkeypatch):
+    """fr.one_level_per_call through the prover (no spec edit can break it: the schema keeps
+    each response to its level), so the definition's L1 is made to switch roles too."""
+    from visors_logic import load_spec
+    from visors_logic.semantics.member import MemberEncoding
+    from visors_logic.verify.prove import Prover, select
+
+    real = MemberEncoding._level
+
+    def sloppy(self, level, *args, **kw):
+        dec, applies = real(self, level, *args, **kw)
+        if level == "L1":
+            dec = dict(dec, role_resp=self.ops.ite(applies, self.rresp("send_switch"), dec["role_resp"]))
+        return dec, applies
+
+    monkeypatch.setattr(MemberEncoding, "_level", sloppy)
+    spec = load_spec(repo / "spec" / "visors")
+    prover = Prover(spec)
+    results = prover.run(select(["fr.one_level_per_call"], prover.catalogue))
+    assert [r.status for r in results] == ["violated"], results

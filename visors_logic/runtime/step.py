@@ -43,6 +43,11 @@ from .response import FaultResponder
 from .state import AgentState, Decision, StepInputs, StepOutputs
 
 
+def _role_message(message) -> bool:
+    """What the definition receives: role-carrying messages and (2022) role-switch flags."""
+    return carries_role(message) or isinstance(message, RoleSwitchFlag)
+
+
 class RuntimeBuildError(BadInput, ValueError):
     """The spec lacks something the runtime needs (reported before any machine runs)."""
 
@@ -90,7 +95,6 @@ class Runtime:
         self.recorded_steps: list[tuple[dict, dict, dict]] = []
         self._ground = frozenset(d.ground[1:])
         self._events = frozenset(d.events[1:])
-        self._bus_events = frozenset(d.bus_events[1:])
 
     # ---------------------------------------------------------------- states
     def initial_state(self) -> AgentState:
@@ -119,11 +123,7 @@ class Runtime:
     # ---------------------------------------------------------------- conversions
     def to_model(self, st: AgentState) -> dict:
         """The definition's state of an :class:`AgentState` (the ghost CAM counter at 0)."""
-        return {"bus": st.bus, "app": st.app_running, "mode": st.mode, "role": st.role, "regime": st.regime,
-                "vars": dict(zip(self.var_ids, st.variables)), "epoch": st.epoch,
-                "prio": st.episode_priority, "cycles": list(st.power_cycles), "on": list(st.subsystem_on),
-                "commissioned": st.commissioned, "cams": 0, "holding": st.holding,
-                "pending": st.switch_pending, "demote": st.demote_pending}
+        return self.member.concrete_initial(st)
 
     def from_model(self, m: dict) -> AgentState:
         values = m["vars"]
@@ -139,7 +139,7 @@ class Runtime:
                 and not inputs.bus_warning and not inputs.diagnosis_changed and self.auto_switch is None
                 and not (state.app_running and (state.demote_pending
                                                  or not inputs.statuses.get(self.app_status, True)))
-                and not any(carries_role(m) or isinstance(m, RoleSwitchFlag) for m in inputs.inbox))
+                and not any(_role_message(m) for m in inputs.inbox))
 
     def step(self, state: AgentState, inputs: StepInputs, sender: str = "") -> tuple[AgentState, StepOutputs]:
         if self.quiet(state, inputs):
@@ -181,8 +181,7 @@ class Runtime:
         """The definition's one-command, one-event steps of a cycle (the module docstring)."""
         ground = [c for c in inputs.ground if self._known_command(c, log)]
         events = [e for e in inputs.events if self._known_event(e, log)]
-        inbox = [(True, m.epoch, isinstance(m, RoleSwitchFlag)) for m in inputs.inbox
-                 if carries_role(m) or isinstance(m, RoleSwitchFlag)]
+        inbox = [(True, m.epoch, isinstance(m, RoleSwitchFlag)) for m in inputs.inbox if _role_message(m)]
         last = max(len(ground), 1) - 1  # the step that takes messages, diagnosis, first event
         for i in range(last + max(len(events), 1)):
             command = ground[i] if i < len(ground) else None
