@@ -44,7 +44,8 @@ import jsonschema
 import numpy as np
 
 from ..errors import Diagnostic, Location, ScenarioError
-from ..spec.yamlsource import Node, Seq, load_yaml_file, nonfinite
+from ..spec.load import locate, path_text
+from ..spec.yamlsource import Node, load_yaml_file, nonfinite
 from .monitor import MonitorConfig
 from .sim import Fault, FleetConfig, FleetResult
 
@@ -112,25 +113,6 @@ class FleetScenario:
     description: str = ""
 
 
-def _locate(data: Any, path: list[Any]) -> Location:
-    node, loc = data, getattr(data, "loc", Location("<scenario>"))
-    for step in path:
-        if isinstance(node, Node) and step in node:
-            loc, node = node.at(step), node[step]
-        elif isinstance(node, Seq) and isinstance(step, int) and step < len(node):
-            loc, node = node.at(step), node[step]
-        else:
-            break
-    return loc
-
-
-def _where(path: list[Any]) -> str:
-    text = ""
-    for step in path:
-        text += f"[{step}]" if isinstance(step, int) else (f".{step}" if text else str(step))
-    return text or "the file"
-
-
 def _schema_errors(data: Node) -> list[Diagnostic]:
     out = []
     validator = jsonschema.Draft202012Validator(SCHEMA)
@@ -142,15 +124,15 @@ def _schema_errors(data: Node) -> list[Diagnostic]:
                 if key not in allowed:
                     close = difflib.get_close_matches(str(key), allowed, n=1)
                     hint = (f"did you mean {close[0]!r}? " if close else "") + f"allowed keys: {', '.join(allowed)}"
-                    out.append(Diagnostic(err.instance.key_at(key), f"unknown key {key!r} in {_where(path)}", hint))
+                    out.append(Diagnostic(err.instance.key_at(key), f"unknown key {key!r} in {path_text(path)}", hint))
             continue
         if err.validator == "required":
-            out.append(Diagnostic(_locate(data, path), f"{_where(path)}: {err.message}",
+            out.append(Diagnostic(locate(data, path), f"{path_text(path)}: {err.message}",
                                   "add the key (see visors_logic/fleet/scenario.py for the format)"))
             continue
         hint = {"enum": "use one of " + ", ".join(map(str, err.schema.get("enum", []))),
                 "const": f"write {err.schema.get('const')!r}"}.get(str(err.validator), "fix the value")
-        out.append(Diagnostic(_locate(data, path), f"{_where(path)}: {err.message}", hint))
+        out.append(Diagnostic(locate(data, path), f"{path_text(path)}: {err.message}", hint))
     return out
 
 

@@ -185,7 +185,7 @@ def _check_schema(data: Node, schema: dict[str, Any], out: Collector) -> None:
             out.error(loc, message, hint)
 
 
-def _locate(data: Any, path: Iterable[Any]) -> Location:
+def locate(data: Any, path: Iterable[Any]) -> Location:
     node = data
     loc = getattr(data, "loc", Location("<spec>"))
     for step in path:
@@ -200,7 +200,7 @@ def _locate(data: Any, path: Iterable[Any]) -> Location:
     return loc
 
 
-def _path_text(path: Iterable[Any]) -> str:
+def path_text(path: Iterable[Any]) -> str:
     text = ""
     for step in path:
         text += f"[{step}]" if isinstance(step, int) else (f".{step}" if text else str(step))
@@ -209,7 +209,7 @@ def _path_text(path: Iterable[Any]) -> str:
 
 def _describe(error: jsonschema.ValidationError, data: Node):
     path = list(error.absolute_path)
-    where = _path_text(path)
+    where = path_text(path)
     schema = error.schema
     if error.validator == "additionalProperties" and isinstance(error.instance, Node):
         allowed = list(schema.get("properties", {}))
@@ -218,7 +218,7 @@ def _describe(error: jsonschema.ValidationError, data: Node):
                 yield (error.instance.key_at(key), f"unknown key {key!r} in {where}",
                        "remove it" + _suggest(key, allowed) + f"; allowed keys: {', '.join(allowed)}")
         return
-    loc = _locate(data, path)
+    loc = locate(data, path)
     if error.validator == "required":
         missing = error.message.split("'")[1] if "'" in error.message else "?"
         yield (loc, f"{where} is missing the required key {missing!r}", f"add '{missing}: ...'")
