@@ -154,6 +154,27 @@ class MissingDependency(UsageError):
     """
 
 
+class UnsupportedFormation(UsageError):
+    """The command works on two-spacecraft formations and the spec declares more.
+
+    Common causes: ``fuzz``, ``sim``, ``campaign``, ``falsify`` or ``prove --cross-check spin``
+    on a spec whose mission.yaml lists three or more spacecraft (spec/hub3, spec/hub4). These
+    run two agents over one inter-satellite link. Remedy: ``check``, ``prove``, ``decide``,
+    ``generate`` and ``report`` take any number of members; ``visors-logic fleet`` simulates
+    large formations (seed 002).
+    """
+
+
+def require_pair(spec, command: str) -> None:
+    """Raise :class:`UnsupportedFormation` unless ``spec`` has exactly two spacecraft."""
+    n = len(spec.spacecraft)
+    if n != 2:
+        raise UnsupportedFormation(
+            f"{command} runs two spacecraft over one link; spec {spec.name!r} has {n} "
+            f"({', '.join(s.id for s in spec.spacecraft)}). check, prove, decide, generate and "
+            "report take any number of members")
+
+
 def require(module: str, extra: str):
     """Import ``module`` or raise :class:`MissingDependency` naming the extra that brings it."""
     import importlib

@@ -6,7 +6,7 @@ the verdicts of properties over the members' states are the same for every capac
 1. a stale message (epoch not above the receiver's) is a no-op in the runtime's step: the same
    next state and outputs as not delivering it (checked below on random states and inputs);
 2. outside the ground regime at most one role "token" exists - an active member or a fresh
-   message in flight (``formation.one_token_outside_ground``, a lemma the proof keeps), and in
+   message in flight (``formation.tokens_within_max_active_outside_ground``, a lemma the proof keeps), and in
    the ground regime no member accepts a role message (``accept_when``);
 3. so a channel's extra slots can only hold stale messages, which the environment may as well
    drop (the link may drop), and a capacity-c run projects onto a capacity-1 run with the same
@@ -35,7 +35,7 @@ def test_formation_properties_proved_for_each_capacity(visors_spec, capacity):
     assert all(r.status == "proved" and r.depth is None for r in results), \
         [(r.name, r.status) for r in results]
     kept = set(prover.houdini(prover.model.assumption_ids).kept)
-    assert "formation.one_token_outside_ground" in kept  # step 2 of the argument
+    assert "formation.tokens_within_max_active_outside_ground" in kept  # step 2 of the argument
     base = Prover(visors_spec, Options(bound=1, assumption_checks=False))
     assert kept == set(base.houdini(base.model.assumption_ids).kept)  # one argument for all c
 

@@ -183,7 +183,7 @@ def reachable(spec: ir.Spec, goal, depth: int) -> bool:
 
 
 def both_active_in_autonomy(m, f):
-    return z3.And(m.both_active(f), m.any_autonomous(f))
+    return z3.And(m.too_many_active(f), m.any_autonomous(f))
 
 
 def test_model_epochs_false_with_a_duplicating_link_finds_both_active(visors_spec):

@@ -94,7 +94,9 @@ def build(spec: ir.Spec, backends: Sequence[str] = BACKENDS, svg: bool = True,
 
 
 def _promela(model: Model) -> dict[str, str]:
+    from ..errors import require_pair
     from . import promela  # imports Z3: only when asked for
+    require_pair(model.spec, "the promela backend (SPIN's formation)")
     return promela.generate(model)
 
 

@@ -175,7 +175,7 @@ def regimes(model: Model) -> str:
     d.add(f"label={q(f'{spec.title}: operating regimes and allowed roles (this member, other member)')};")
     d.node("__initial", shape="point", width="0.12", label="")
     for r in spec.regimes:
-        pairs = ", ".join(f"{a}-{b}" for a, b in sorted(r.allowed_roles))
+        pairs = ", ".join("-".join(c) for c in r.role_combinations())
         lines = [r.title, f"({r.id})", f"roles: {pairs}",
                  f"autonomous transitions: {'yes' if r.autonomous_transitions else 'no'}",
                  f"fault response: {'yes' if r.fault_response else 'no'}"

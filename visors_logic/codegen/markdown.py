@@ -118,7 +118,7 @@ def _regimes(model: Model) -> list[str]:
           "[`../diagrams/regimes.svg`](../diagrams/regimes.svg). Role pairs are (this member, other member).", ""]
     L += _table(["id", "title", "allowed roles", "autonomous transitions", "fault response",
                  "priority-gated", "reset on entry"],
-                [(_code(r.id), _cell(r.title), ", ".join(f"{a}-{b}" for a, b in sorted(r.allowed_roles)),
+                [(_code(r.id), _cell(r.title), ", ".join("-".join(c) for c in r.role_combinations()),
                   _cell(r.autonomous_transitions), _cell(r.fault_response), _cell(r.id in model.gated_regimes),
                   ", ".join(f"`{x}`" for x in r.reset_on_entry)) for r in spec.regimes])
     L += ["## Regime transitions", ""]

@@ -422,7 +422,7 @@ class _Writer:
     def regimes_bus_roles(self) -> None:
         m, spec = self.m, self.m.spec
         self.w("", "# ---------------------------------------------------------------- regimes, bus, roles", "",
-               "# Allowed (this member, other member) role pairs per regime.",
+               "# Allowed roles per regime, one per spacecraft in mission order (two: this member, the other).",
                "REGIME_ALLOWED_ROLES = {")
         for r in spec.regimes:
             self.w(f"    {r.id!r}: {py_literal(tuple(sorted(r.allowed_roles)))},")

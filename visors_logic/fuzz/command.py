@@ -36,10 +36,11 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from ..errors import UsageError, outcome
+    from ..errors import UsageError, outcome, require_pair
     from ..spec.load import load_spec
 
     spec = load_spec(args.spec_dir)
+    require_pair(spec, "fuzz")
     try:
         import hypothesis  # noqa: F401
     except ImportError:

@@ -273,8 +273,11 @@ def _diag(loc, msg, hint):
 def load_scenario(path: str | Path, spec=None) -> Scenario:
     """Read, validate and build one scenario. ``spec`` (an ir.Spec) enables the checks of names
     against the spec (modes, roles, regimes, triggers); without it they are skipped."""
+    from ..errors import require_pair
     from ..spec.load import _check_schema
 
+    if spec is not None:
+        require_pair(spec, "the formation simulation")
     path = Path(path)
     data = read_document(path)
     out = Collector(ScenarioError)

@@ -89,17 +89,27 @@ class RoleSwitch:
     loc: Location = _loc()
     epochs: bool = True
     recv_switch: str = "on_command"  # 'on_command' | 'self_promote'
+    #: at most this many members hold the maneuvering role at once (K; 1 for VISORS)
+    max_active: int = 1
 
 
 @dataclass(frozen=True)
 class Regime:
     id: str
     title: str
-    allowed_roles: frozenset[tuple[str, str]]
+    allowed_roles: frozenset[tuple[str, ...]]  # one role per spacecraft, in mission order
     autonomous_transitions: bool
     fault_response: bool
     reset_on_entry: tuple[str, ...]
     loc: Location = _loc()
+
+    def role_combinations(self) -> list[tuple[str, ...]]:
+        """The allowed roles as written for people: (this member, other member) pairs in both
+        orders for two spacecraft; for more, each combination once (the order of members is
+        free)."""
+        if all(len(c) == 2 for c in self.allowed_roles):
+            return sorted(self.allowed_roles)
+        return sorted({tuple(sorted(c)) for c in self.allowed_roles})
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ Only a spec that passes all three becomes a :class:`~visors_logic.spec.ir.Spec`.
 from __future__ import annotations
 
 import difflib
+import itertools
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
@@ -23,6 +24,7 @@ from . import expr as E
 from . import ir
 from .errors import Collector, Location, SpecError
 from .guards import find_overlaps, symbols_for
+from .observables import RESERVED_MEMBER_IDS
 from .schema import OPTIONAL_KINDS, REQUIRED_KINDS, SCHEMAS
 from .yamlsource import Node, Seq, check_path, load_yaml, nonfinite, read_text_file
 
@@ -402,9 +404,11 @@ class _Builder:
     # -- the whole spec
     def build(self) -> ir.Spec:
         mission = self.docs["mission"]
+        spacecraft = self.spacecraft(mission)
         bus = self.bus(self.docs["bus"])
         roles, role_ids = self.roles(self.docs["roles"])
-        regimes, regime_initial, regime_transitions = self.regimes(self.docs["regimes"], role_ids)
+        regimes, regime_initial, regime_transitions = self.regimes(self.docs["regimes"], role_ids,
+                                                                   len(spacecraft))
         regime_ids = [r.id for r in regimes]
         modes_doc = self.docs["modes"]
         mode_ids = [m["id"] for m in modes_doc["modes"]]
@@ -413,14 +417,14 @@ class _Builder:
         variables = self.variables(modes_doc)
         self.resets(self.docs["regimes"], [v.id for v in variables])
         guard_symbols = symbols_for(variables, role_ids, regime_ids, mode_ids, [s.id for s in statuses])
-        role_switch = self.role_switch(self.docs["roles"], role_ids, regime_ids, guard_symbols)
+        role_switch = self.role_switch(self.docs["roles"], role_ids, regime_ids, guard_symbols,
+                                       len(spacecraft))
         modes, triggers, transitions = self.modes(modes_doc, variables, regime_ids, guard_symbols)
         fault_response = self.fault_response(self.docs["fault_response"], status_ids, mode_ids,
-                                             guard_symbols, modes_doc, role_ids)
+                                             guard_symbols, modes_doc, role_ids, len(spacecraft))
         fmeca = self.fmeca(self.docs.get("fmeca"))
         assumptions = self.assumptions(self.docs.get("assumptions"))
         link = self.link(self.docs.get("assumptions"))
-        spacecraft = self.spacecraft(mission)
         self.out.raise_if_any()
         properties = self.properties(self.docs.get("properties"), spacecraft, bus, roles, regimes,
                                      modes, variables, statuses, triggers)
@@ -440,6 +444,11 @@ class _Builder:
 
     def spacecraft(self, doc: Node) -> tuple[ir.Spacecraft, ...]:
         self.unique(doc["spacecraft"], "spacecraft")
+        for s in doc["spacecraft"]:
+            if s["id"] in RESERVED_MEMBER_IDS:
+                self.out.error(s.at("id"), f"spacecraft id {s['id']!r} is reserved: properties read "
+                               f"'{s['id']}.…' as the formation's own observables",
+                               "choose another id")
         return tuple(ir.Spacecraft(s["id"], s.get("title", s["id"])) for s in doc["spacecraft"])
 
     # -- bus
@@ -491,8 +500,13 @@ class _Builder:
         return (tuple(ir.Role(r["id"], bool(r["maneuvers"]), r.get("title", r["id"]), r.loc)
                       for r in doc["roles"]), list(roles))
 
-    def role_switch(self, doc: Node, role_ids, regime_ids, symbols) -> ir.RoleSwitch:
+    def role_switch(self, doc: Node, role_ids, regime_ids, symbols, members: int = 2) -> ir.RoleSwitch:
         rs = doc["role_switch"]
+        max_active = int(rs.get("max_active", 1))
+        if max_active >= members:
+            self.out.error(rs.at("max_active"), f"max_active: {max_active} with {members} spacecraft "
+                           "bounds nothing", f"declare at most {members - 1} (mission.yaml lists "
+                           f"{members} spacecraft)")
         self.ref(rs, "role_on_boot", role_ids, "role")
         self.ref(rs, "regime_on_boot", regime_ids, "regime")
         guard = self.expression(rs, "accept_when", symbols)
@@ -504,21 +518,28 @@ class _Builder:
         return ir.RoleSwitch(bool(rs["demote_before_promote"]), int(rs["epoch_initial"]),
                              guard or E.Const(False), rs["accept_when"], rs["role_on_boot"],
                              rs["regime_on_boot"], rs.loc, epochs=bool(rs["epochs"]),
-                             recv_switch=rs["recv_switch"])
+                             recv_switch=rs["recv_switch"], max_active=max_active)
 
-    def regimes(self, doc: Node, role_ids):
+    def regimes(self, doc: Node, role_ids, members: int = 2):
         regimes = self.unique(doc["regimes"], "regime")
         self.ref(doc, "initial", regimes, "regime")
         out = []
         for r in doc["regimes"]:
-            pairs = set()
+            pairs: set[tuple[str, ...]] = set()
             for i, pair in enumerate(r["allowed_roles"]):
                 for role in pair:
                     if role not in role_ids:
                         self.out.error(r["allowed_roles"].at(i), f"unknown role {role!r}",
                                        f"use {', '.join(role_ids)}" + _suggest(role, role_ids))
-                pairs.add(tuple(pair))
-            for a, b in sorted(pairs):
+                if len(pair) != members:
+                    self.out.error(r["allowed_roles"].at(i), f"{len(pair)} roles for {members} spacecraft",
+                                   f"give one role per spacecraft of mission.yaml ({members})")
+                if members > 2:
+                    # A combination: the members run identical code, so every order is allowed.
+                    pairs.update(itertools.permutations(pair))
+                else:
+                    pairs.add(tuple(pair))
+            for a, b in sorted(p for p in pairs if len(p) == 2):
                 if (b, a) not in pairs:
                     self.out.error(r.at("allowed_roles"), f"regime {r['id']!r} allows ({a}, {b}) but "
                                    f"not ({b}, {a})", "role pairs are (this member, other member): "
@@ -805,7 +826,7 @@ class _Builder:
 
     # -- fault response
     def fault_response(self, doc: Node, statuses: dict[str, ir.Status], mode_ids, symbols=None,
-                       modes_doc=None, role_ids=()) -> ir.FaultResponse:
+                       modes_doc=None, role_ids=(), members: int = 2) -> ir.FaultResponse:
         l3 = doc["l3"]
         override = None
         if "active_override" in l3:
@@ -814,6 +835,12 @@ class _Builder:
         auto_switch = holding = None
         if "auto_switch" in doc:
             a = doc["auto_switch"]
+            if members != 2:
+                # [CONOPS] the chief promotes itself and flags "the other": a two-member protocol.
+                self.out.error(doc.at("auto_switch"), f"auto_switch is the two-spacecraft chief "
+                               f"auto-switch of [CONOPS]; this mission has {members} spacecraft",
+                               "remove auto_switch: with more members only a handover from an "
+                               "active member promotes (roles.yaml role_switch)")
             self.ref(a, "role", role_ids, "role")
             self.ref(a, "buffer_event", on_board, "on-board trigger (declare it in modes.yaml triggers)")
             when = self.expression(a, "when", symbols or {})

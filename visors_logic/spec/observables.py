@@ -17,6 +17,15 @@ Per member ``<m>`` (a spacecraft id of ``mission.yaml``)::
 
     <m>.<variable>                              each mode variable of modes.yaml (e.g. cam_done)
 
+Of the whole formation, for any number of spacecraft (counts over the members)::
+
+    formation.active                            members in the maneuvering role (roles.yaml)
+    formation.maneuvering                       members maneuvering (as <m>.maneuvering)
+    formation.autonomous                        members in an autonomous regime
+    formation.running                           members whose hosted software runs
+    formation.max_active                        the spec's bound K (roles.yaml max_active)
+    formation.size                              the number of spacecraft (mission.yaml)
+
 Per direction of the link ``link.<a>_to_<b>``: ``in_flight`` (messages in the channel) and
 ``fresh`` (messages in it the receiver would accept by epoch). In ``step`` properties every name
 ``x`` also has ``next(x)``, its value after the step, and the step's inputs can be read::
@@ -50,6 +59,11 @@ BUILT_IN_PROPERTIES = frozenset({
 MEMBER_FIELDS: tuple[str, ...] = ("role", "mode", "regime", "bus", "running", "autonomous",
                                   "maneuvering", "epoch", "cams")
 LINK_FIELDS: tuple[str, ...] = ("in_flight", "fresh")
+# Counts over the members (``formation.<field>``), and the spec's constants beside them.
+FORMATION_COUNTS: tuple[str, ...] = ("active", "maneuvering", "autonomous", "running")
+FORMATION_CONSTANTS: tuple[str, ...] = ("max_active", "size")
+# Spacecraft ids that would shadow the formation's and the link's own names.
+RESERVED_MEMBER_IDS = frozenset({"formation", "link"})
 # The kinds of ground command (the runtime's GroundCommand.kind), 'none' for no command.
 GROUND_COMMAND_KINDS: tuple[str, ...] = ("none", "mode", "regime", "role", "power_on", "commissioned", "bus")
 
@@ -81,6 +95,12 @@ class Vocabulary:
                 "epoch": E.INT, "cams": E.INT}
 
 
+def link_directions(n: int) -> tuple[tuple[int, int], ...]:
+    """The directions of the link between ``n`` members, as (sender, receiver) indices, sender
+    first: for two members ((0, 1), (1, 0)), so direction ``x`` is what member ``x`` sends."""
+    return tuple((x, y) for x in range(n) for y in range(n) if x != y)
+
+
 def link_name(sender: str, receiver: str, field: str) -> str:
     return f"link.{sender}_to_{receiver}.{field}"
 
@@ -100,6 +120,7 @@ def state_symbols(vocab: Vocabulary) -> dict[str, E.Type]:
     for m in vocab.members:
         out.update({f"{m}.{f}": types[f] for f in MEMBER_FIELDS})
         out.update({f"{m}.{v}": t for v, t in vocab.variables if v not in types})
+    out.update({f"formation.{f}": E.INT for f in (*FORMATION_COUNTS, *FORMATION_CONSTANTS)})
     for a in vocab.members:
         for b in vocab.members:
             if a != b:

@@ -56,7 +56,7 @@ MISSION = _file("mission", {
     "name": ID,
     "title": TEXT,
     "description": TEXT,
-    "spacecraft": array(obj({"id": ID, "title": TEXT}, ["id"]), 1),
+    "spacecraft": array(obj({"id": ID, "title": TEXT}, ["id"]), 2),
     "fd_period_s": {"type": "number", "exclusiveMinimum": 0},
     "references": array(obj({"id": {"type": "string"}, "title": TEXT}, ["id", "title"])),
 }, ["name", "spacecraft"], "Mission: name, spacecraft and references")
@@ -83,6 +83,9 @@ ROLES = _file("roles", {
         "demote_before_promote": {"type": "boolean"},
         "epoch_initial": {"type": "integer", "minimum": 0},
         "accept_when": {"type": "string", "description": "Guard expression for accepting a role-switch command."},
+        "max_active": {"type": "integer", "minimum": 1,
+                       "description": "At most this many members hold the maneuvering role at once "
+                                      "(default 1; fewer than the spacecraft)."},
         "role_on_boot": ID,
         "regime_on_boot": ID,
     }, ["epochs", "recv_switch", "demote_before_promote", "epoch_initial", "accept_when", "role_on_boot",
@@ -93,7 +96,10 @@ REGIMES = _file("regimes", {
     "regimes": array(obj({
         "id": ID,
         "title": TEXT,
-        "allowed_roles": array({"type": "array", "items": ID, "minItems": 2, "maxItems": 2}, 1),
+        "allowed_roles": array({"type": "array", "items": ID, "minItems": 2,
+                                "description": "one role per spacecraft: for two, (this member, other "
+                                               "member) in both orders; for more, a combination in any "
+                                               "order of the members"}, 1),
         "autonomous_transitions": {"type": "boolean"},
         "fault_response": {"type": "boolean"},
         "reset_on_entry": array({**ID, "description": "power_cycle_counters, episode_priority, or a mode "

@@ -54,7 +54,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from ..errors import UsageError
+    from ..errors import UsageError, require_pair
     from ..spec.load import load_spec
     from . import report
     from .properties import catalogue
@@ -76,6 +76,7 @@ def run(args) -> int:
         names = ", ".join(p.name for p in props_all)
         raise UsageError(f"unknown property {exc.args[0]!r}; the properties are: {names}") from None
     if getattr(args, "cross_check", None):
+        require_pair(spec, "prove --cross-check spin")
         from .spin import run_cross_check
         return run_cross_check(spec, args, [p.name for p in props] if args.only else None)
     bound = spec.link.capacity if args.bound is None else args.bound

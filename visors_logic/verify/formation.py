@@ -1,8 +1,24 @@
-"""The two-member formation as a symbolic transition system, generated from the IR.
+"""The formation of the spec's N members as a symbolic transition system, generated from the IR.
 
-Two copies of :class:`~.encode.MemberEncoding` (identical code, as on orbit) step in lock-step.
-Each direction of the inter-satellite link is a channel of ``bound`` slots (default: the spec's
-link capacity) holding role messages (valid, epoch). Every step, per slot, the environment
+N copies of :class:`~visors_logic.semantics.member.MemberEncoding` (identical code, as on
+orbit) step in lock-step. Each direction (sender, receiver) of the inter-satellite link is a
+channel of ``bound`` slots (default: the spec's link capacity) holding role messages (valid,
+epoch, is_flag); with two members direction ``x`` is what member ``x`` sends to the other.
+
+**More than two members** ([FM] "Distributed Characterization of Formation Health", Figure 6:
+each member stores the most recent diagnosis of every remote; the L2 algorithm "addresses the
+problem of selecting one response in a coordinated manner across two spacecraft, but it could
+be extended"): the L2 table is applied **per pair**. Each FR call of a member is about one
+remote, its *peer* of that step, whose statuses fill the table's ``*_remote`` inputs, and a
+role message the call sends (a handover, or a delegating shutdown notice) is addressed to that
+peer alone. The model lets the environment choose the peer each step (``peer``, an index into
+the member's remotes in mission order), as it chooses the diagnosis, so every way of visiting
+the pairs is covered. A member's inbox is what reaches it on every direction into it, in
+sender order. Principle 5 then holds per message: a handover moves the one role it carries
+from its sender (demoted first) to its addressee, so at most ``max_active`` (roles.yaml) roles
+exist outside the ground regime.
+
+Every step, per slot, the environment
 chooses whether the message is delivered and whether it stays; so messages can be dropped (not
 delivered, not kept), delayed (kept), duplicated (delivered and kept) and reordered (a new
 message goes into a slot the environment picks; delivery is in slot order). A message sent into
@@ -31,8 +47,9 @@ from ..runtime.step import Runtime
 from ..semantics.member import MemberEncoding
 from ..semantics.ops import Z3Ops
 from ..spec import ir
+from ..spec.observables import link_directions
 
-MEMBERS = (0, 1)
+MEMBERS = (0, 1)  # the members of a two-member formation (FormationModel.members in general)
 
 
 @dataclass
@@ -40,16 +57,23 @@ class Frame:
     """The symbolic state (and, for transitions, inputs) at one time step."""
 
     members: list[dict]
-    channels: list[list[tuple[Any, Any, Any]]]  # channels[x]: slots (valid, epoch, is_flag) from x to 1-x
+    # channels[c]: slots (valid, epoch, is_flag) of direction c = model.directions[c]
+    channels: list[list[tuple[Any, Any, Any]]]
     inputs: list[dict] = field(default_factory=list)
     link: list[dict] = field(default_factory=list)
 
 
 class FormationModel:
-    """Symbolic formation of two members of ``spec`` with channels of ``bound`` slots."""
+    """Symbolic formation of the members of ``spec`` with channels of ``bound`` slots."""
 
     def __init__(self, spec: ir.Spec, bound: int | None = None, assumptions: tuple[str, ...] | None = None):
         self.spec = spec
+        self.n = len(spec.spacecraft)
+        self.members = tuple(range(self.n))
+        self.directions = link_directions(self.n)
+        # remotes[x]: the other members in mission order (a peer input indexes it)
+        self.remotes = tuple(tuple(y for y in self.members if y != x) for x in self.members)
+        self.max_active = spec.role_switch.max_active
         self.link_spec = spec.link
         self.bound = spec.link.capacity if bound is None else bound
         self.ops = Z3Ops()
@@ -64,7 +88,7 @@ class FormationModel:
     def frame(self, i: int) -> Frame:
         ops, d = self.ops, self.d
         members = []
-        for x in MEMBERS:
+        for x in self.members:
             p = f"m{x}_"
             members.append({
                 "bus": ops.enum_var(f"{p}bus@{i}", d.bus), "app": z3.Bool(f"{p}app@{i}"),
@@ -78,10 +102,21 @@ class FormationModel:
                 "holding": z3.Bool(f"{p}holding@{i}"), "pending": z3.Bool(f"{p}pending@{i}"),
                 "demote": z3.Bool(f"{p}demote@{i}"),
             })
-        channels = [[(z3.Bool(f"ch{x}_{k}_valid@{i}"), z3.Int(f"ch{x}_{k}_epoch@{i}"),
-                      z3.Bool(f"ch{x}_{k}_flag@{i}"))
-                     for k in range(self.bound)] for x in MEMBERS]
+        channels = [[(z3.Bool(f"ch{c}_{k}_valid@{i}"), z3.Int(f"ch{c}_{k}_epoch@{i}"),
+                      z3.Bool(f"ch{c}_{k}_flag@{i}"))
+                     for k in range(self.bound)] for c in self.channel_names()]
         return Frame(members, channels)
+
+    def channel_names(self) -> list[str]:
+        """Each direction's name in Z3 variable names: the sender for two members (as always),
+        sender and receiver for more."""
+        if self.n == 2:
+            return [str(x) for x, _ in self.directions]
+        return [f"{x}{y}" for x, y in self.directions]
+
+    def into(self, y: int) -> list[int]:
+        """The directions into member ``y``, in sender order."""
+        return [c for c, (_, r) in enumerate(self.directions) if r == y]
 
     def _var(self, name: str, v: ir.Variable):
         if v.type.kind == "enum":
@@ -91,7 +126,7 @@ class FormationModel:
     def add_inputs(self, f: Frame, i: int) -> None:
         ops, d = self.ops, self.d
         f.inputs = []
-        for x in MEMBERS:
+        for x in self.members:
             p = f"in{x}_"
             f.inputs.append({
                 "statuses": {s.id: z3.Bool(f"{p}{s.id}@{i}") for s in self.spec.statuses},
@@ -102,9 +137,11 @@ class FormationModel:
                 "bus_event": ops.enum_var(f"{p}bus_event@{i}", d.bus_events),
                 "warning": z3.Bool(f"{p}warning@{i}"),
             })
-        f.link = [{"deliver": [z3.Bool(f"ch{x}_{k}_deliver@{i}") for k in range(self.bound)],
-                   "stay": [z3.Bool(f"ch{x}_{k}_stay@{i}") for k in range(self.bound)],
-                   "slot": z3.Int(f"ch{x}_slot@{i}")} for x in MEMBERS]
+            if self.n > 2:  # the remote this step's FR call is about (see the module docstring)
+                f.inputs[-1]["peer"] = z3.Int(f"{p}peer@{i}")
+        f.link = [{"deliver": [z3.Bool(f"ch{c}_{k}_deliver@{i}") for k in range(self.bound)],
+                   "stay": [z3.Bool(f"ch{c}_{k}_stay@{i}") for k in range(self.bound)],
+                   "slot": z3.Int(f"ch{c}_slot@{i}")} for c in self.channel_names()]
 
     # ---------------------------------------------------------------- system
     def init(self, f: Frame):
@@ -132,27 +169,41 @@ class FormationModel:
         """T(f, g) given f's inputs; also returns the per-member step outputs."""
         ops = self.ops
         parts, outs = [], []
-        for x in MEMBERS:
-            y = 1 - x
+        for x in self.members:
             inbox = [(ops.and_(valid, deliver), epoch, flag)
-                     for (valid, epoch, flag), deliver in zip(f.channels[y], f.link[y]["deliver"])]
+                     for c in self.into(x)
+                     for (valid, epoch, flag), deliver in zip(f.channels[c], f.link[c]["deliver"])]
             inp = dict(f.inputs[x])
             inp["inbox"] = inbox
             nxt, out = self.enc.step(f.members[x], inp)
             outs.append(out)
             parts.append(self.equal(g.members[x], nxt))
-        for x in MEMBERS:
+            if self.n > 2:
+                parts.append(z3.And(inp["peer"] >= 0, inp["peer"] < self.n - 1))
+        for c, (x, y) in enumerate(self.directions):
             send_valid, send_epoch, send_flag = outs[x]["send"]
-            link = f.link[x]
+            if self.n > 2:  # addressed to this step's peer
+                send_valid = ops.and_(send_valid, f.inputs[x]["peer"] == self.remotes[x].index(y))
+            link = f.link[c]
             parts.append(z3.And(link["slot"] >= 0, link["slot"] < self.bound))
-            for k, ((valid, epoch, flag), (valid2, epoch2, flag2)) in enumerate(zip(f.channels[x], g.channels[x])):
+            for k, ((valid, epoch, flag), (valid2, epoch2, flag2)) in enumerate(zip(f.channels[c], g.channels[c])):
                 kept = ops.and_(valid, link["stay"][k])
                 placed = ops.and_(send_valid, link["slot"] == k, ops.not_(kept))
                 parts.append(valid2 == ops.or_(kept, placed))
                 parts.append(epoch2 == ops.ite(placed, send_epoch, epoch))
                 parts.append(flag2 == ops.ite(placed, send_flag, flag))
-            parts += self.link_constraints(f.channels[x], link, send_valid)
+            parts += self.link_constraints(f.channels[c], link, send_valid)
         return ops.and_(*parts), outs
+
+    def peer_of(self, f: Frame, x: int) -> Any:
+        """The member index member ``x``'s step is about (its only remote with two members)."""
+        if self.n == 2:
+            return z3.IntVal(self.remotes[x][0])
+        peer = f.inputs[x]["peer"]
+        out: Any = z3.IntVal(self.remotes[x][-1])
+        for i, y in reversed(list(enumerate(self.remotes[x][:-1]))):
+            out = z3.If(peer == i, z3.IntVal(y), out)
+        return out
 
     def link_constraints(self, channel, link, send_valid) -> list:
         """What the spec's link may not do, as constraints on one direction's choices."""
@@ -192,9 +243,14 @@ class FormationModel:
     def in_regimes(self, m: dict, regimes) -> Any:
         return self.enc.is_one_of(m["regime"], list(regimes), self.enc.regime_c)
 
-    def both_active(self, f: Frame):
+    def active_count(self, f: Frame):
         a = self.enc.role_c(self.enc.active)
-        return z3.And(f.members[0]["role"] == a, f.members[1]["role"] == a)
+        return z3.Sum(*[z3.If(m["role"] == a, 1, 0) for m in f.members])
+
+    def too_many_active(self, f: Frame):
+        """More members hold the maneuvering role than roles.yaml's max_active (for VISORS:
+        both active)."""
+        return self.active_count(f) > self.max_active
 
     def any_autonomous(self, f: Frame):
         return z3.Or(*[self.enc.autonomous(m) for m in f.members])
@@ -202,7 +258,7 @@ class FormationModel:
 
 def _role_epoch_fresh(model: FormationModel, f: Frame):
     parts = []
-    for x in MEMBERS:
+    for x in model.members:
         # Above both members' reported epochs. A message in flight carries at most its sender's
         # epoch, and epochs never decrease, so this is also above every epoch on the link: the
         # ground needs no view of the link to keep it.
@@ -215,7 +271,7 @@ def _role_epoch_fresh(model: FormationModel, f: Frame):
 def _roles_only_on_ground(model: FormationModel, f: Frame):
     ground = model.spec.facts.ground_regimes
     both = z3.And(*[model.in_regimes(m, ground) for m in f.members])
-    return z3.And(*[z3.Implies(model.ground_is(f, x, "role__"), both) for x in MEMBERS])
+    return z3.And(*[z3.Implies(model.ground_is(f, x, "role__"), both) for x in model.members])
 
 
 def _autonomy_needs_one_active(model: FormationModel, f: Frame):
@@ -224,21 +280,24 @@ def _autonomy_needs_one_active(model: FormationModel, f: Frame):
     starts = [t.trigger for t in model.spec.regime_transitions
               if t.kind == "command" and t.target == nominal]
     a, p = enc.role_c(enc.active), enc.role_c(enc.passive)
+    # max_active members active, every other passive (for two members with max_active 1:
+    # one active, one passive).
+    roles = z3.And(model.active_count(f) == model.max_active,
+                   *[z3.Or(m["role"] == a, m["role"] == p) for m in f.members])
+    # Roles are settled before autonomy starts: no role command in that same step.
+    no_role_cmd = z3.Not(z3.Or(*[model.ground_is(f, y, "role__") for y in model.members]))
+    # What the ground can see in telemetry: every member reports the same role epoch (as
+    # after assigning all roles together with one fresh epoch, or after a completed
+    # handover). Messages carry at most their sender's epoch, so none is fresh then.
+    # Without epochs (roles.yaml) there is nothing the ground could check.
+    epochs = [m["epoch"] for m in f.members]
+    settled = z3.And(*[e == epochs[0] for e in epochs[1:]]) if model.spec.role_switch.epochs \
+        else z3.BoolVal(True)
     parts = []
-    for x in MEMBERS:
-        me, other = f.members[x], f.members[1 - x]
-        one_active = z3.Or(z3.And(me["role"] == a, other["role"] == p),
-                           z3.And(me["role"] == p, other["role"] == a))
+    for x in model.members:
         cmd = model.ops.or_(*[f.inputs[x]["ground"] == model.ops.enum(model.d.ground, f"regime__{t}")
                               for t in starts if f"regime__{t}" in model.d.ground])
-        # Roles are settled before autonomy starts: no role command in that same step.
-        no_role_cmd = z3.Not(z3.Or(*[model.ground_is(f, y, "role__") for y in MEMBERS]))
-        # What the ground can see in telemetry: both members report the same role epoch (as
-        # after assigning both roles together with one fresh epoch, or after a completed
-        # handover). Messages carry at most their sender's epoch, so none is fresh then.
-        # Without epochs (roles.yaml) there is nothing the ground could check.
-        settled = me["epoch"] == other["epoch"] if model.spec.role_switch.epochs else z3.BoolVal(True)
-        parts.append(z3.Implies(cmd, z3.And(one_active, settled, no_role_cmd)))
+        parts.append(z3.Implies(cmd, z3.And(roles, settled, no_role_cmd)))
     return z3.And(*parts)
 
 

@@ -13,15 +13,20 @@ from typing import Any
 
 import z3
 
-from .formation import MEMBERS, FormationModel, Frame
+from .formation import FormationModel, Frame
 
 Pred = Callable[[FormationModel, Frame], Any]
 
 
-def _fresh(model: FormationModel, f: Frame, x: int):
-    """Some role message from x is in flight that its receiver would accept (epoch-wise)."""
-    receiver = f.members[1 - x]
-    return z3.Or(*[z3.And(valid, epoch > receiver["epoch"]) for valid, epoch, _ in f.channels[x]])
+def _fresh_slots(model: FormationModel, f: Frame, c: int) -> list:
+    """Per slot of direction ``c``: a role message its receiver would accept (epoch-wise)."""
+    receiver = f.members[model.directions[c][1]]
+    return [z3.And(valid, epoch > receiver["epoch"]) for valid, epoch, _ in f.channels[c]]
+
+
+def _fresh(model: FormationModel, f: Frame, c: int):
+    """Some role message on direction ``c`` is in flight that its receiver would accept."""
+    return z3.Or(*_fresh_slots(model, f, c))
 
 
 def _outside(model: FormationModel, f: Frame):
@@ -30,10 +35,26 @@ def _outside(model: FormationModel, f: Frame):
     return z3.Or(*[z3.Not(model.in_regimes(m, ground)) for m in f.members])
 
 
+def _handovers(model: FormationModel, f: Frame, c: int):
+    """The distinct handovers in flight on direction ``c`` the receiver would accept: copies
+    of one message share its epoch (a sender's epoch grows with every handover it sends), so
+    fresh slots are counted once per epoch. For two members a direction holds at most one."""
+    fresh = _fresh_slots(model, f, c)
+    if model.n == 2:
+        return z3.If(z3.Or(*fresh), 1, 0)
+    epochs = [epoch for _, epoch, _ in f.channels[c]]
+    terms = []
+    for k, ok in enumerate(fresh):
+        earlier = [z3.And(fresh[j], epochs[j] == epochs[k]) for j in range(k)]
+        terms.append(z3.If(z3.And(ok, z3.Not(z3.Or(*earlier))) if earlier else ok, 1, 0))
+    return z3.Sum(*terms)
+
+
 def _tokens(model: FormationModel, f: Frame):
+    """The maneuvering roles that exist: members holding one, and handovers in flight."""
     a = model.enc.role_c(model.enc.active)
     terms = [z3.If(m["role"] == a, 1, 0) for m in f.members]
-    terms += [z3.If(_fresh(model, f, x), 1, 0) for x in MEMBERS]
+    terms += [_handovers(model, f, c) for c in range(len(model.directions))]
     return z3.Sum(*terms)
 
 
@@ -46,7 +67,7 @@ def candidates(model: FormationModel) -> dict[str, Pred]:
     hosts = enc.bus_c(spec.bus.hosts_software)
     priorities = sorted({-1, fr.l1.priority, fr.l3.priority, *(r.priority for r in fr.l2.rows)})
     ground = spec.facts.ground_regimes
-    for x in MEMBERS:
+    for x in model.members:
         def m(f, x=x):
             return f.members[x]
         out[f"m{x}.stopped_app_holds_no_role"] = lambda M, f, m=m: z3.Or(m(f)["app"], m(f)["role"] == boot_role)
@@ -63,20 +84,29 @@ def candidates(model: FormationModel) -> dict[str, Pred]:
         for i, sub in enumerate(enc.d.subsystems):
             out[f"m{x}.cycles_{sub}_bounded"] = (
                 lambda M, f, m=m, i=i: z3.And(m(f)["cycles"][i] >= 0, m(f)["cycles"][i] <= fr.l1.power_cycle_limit))
+    for c, (x, y) in enumerate(model.directions):
         # Messages from x carry epochs x has used; a fresh one means x has demoted itself.
-        out[f"ch{x}.epochs_not_above_sender"] = lambda M, f, x=x: z3.And(
-            *[z3.Implies(valid, epoch <= f.members[x]["epoch"]) for valid, epoch, _ in f.channels[x]])
+        out[f"ch{model.channel_names()[c]}.epochs_not_above_sender"] = lambda M, f, c=c, x=x: z3.And(
+            *[z3.Implies(valid, epoch <= f.members[x]["epoch"]) for valid, epoch, _ in f.channels[c]])
         # While a member is outside the ground regime, no ground role assignment has happened
         # since autonomy began (both assumptions), so a fresh message is a demotion's handover.
-        out[f"ch{x}.fresh_epoch_is_sender_epoch"] = lambda M, f, x=x: z3.Implies(_outside(M, f), z3.And(*[
-            z3.Implies(z3.And(valid, epoch > f.members[1 - x]["epoch"]), epoch == f.members[x]["epoch"])
-            for valid, epoch, _ in f.channels[x]]))
-        out[f"ch{x}.fresh_means_sender_passive"] = lambda M, f, x=x: z3.Implies(
-            z3.And(_outside(M, f), _fresh(M, f, x)), f.members[x]["role"] != active)
-    out["formation.one_token_outside_ground"] = lambda M, f: z3.Implies(_outside(M, f), _tokens(M, f) <= 1)
+        out[f"ch{model.channel_names()[c]}.fresh_epoch_is_sender_epoch"] = lambda M, f, c=c, x=x, y=y: z3.Implies(
+            _outside(M, f), z3.And(*[
+                z3.Implies(z3.And(valid, epoch > f.members[y]["epoch"]), epoch == f.members[x]["epoch"])
+                for valid, epoch, _ in f.channels[c]]))
+        out[f"ch{model.channel_names()[c]}.fresh_means_sender_passive"] = lambda M, f, c=c, x=x: z3.Implies(
+            z3.And(_outside(M, f), _fresh(M, f, c)), f.members[x]["role"] != active)
+        # A fresh message is at most its receiver's epoch + what the other members have used.
+        out[f"ch{model.channel_names()[c]}.fresh_above_every_member"] = lambda M, f, c=c: z3.Implies(
+            _outside(M, f), z3.And(*[
+                z3.Implies(ok, z3.And(*[epoch >= m["epoch"] for m in f.members]))
+                for ok, (_, epoch, _) in zip(_fresh_slots(M, f, c), f.channels[c])]))
+    out["formation.tokens_within_max_active_outside_ground"] = lambda M, f: z3.Implies(
+        _outside(M, f), _tokens(M, f) <= M.max_active)
     out["formation.active_has_no_fresh_message"] = lambda M, f: z3.Implies(_outside(M, f), z3.And(*[
-        z3.Implies(f.members[x]["role"] == active, z3.Not(z3.Or(_fresh(M, f, 0), _fresh(M, f, 1))))
-        for x in MEMBERS]))
-    out["formation.both_active_only_on_ground"] = lambda M, f: z3.Implies(
-        M.both_active(f), z3.And(*[M.in_regimes(m, ground) for m in f.members]))
+        z3.Implies(f.members[x]["role"] == active,
+                   z3.Not(z3.Or(*[_fresh(M, f, c) for c in range(len(M.directions))])))
+        for x in M.members]))
+    out["formation.too_many_active_only_on_ground"] = lambda M, f: z3.Implies(
+        M.too_many_active(f), z3.And(*[M.in_regimes(m, ground) for m in f.members]))
     return out

@@ -15,10 +15,13 @@ from ..semantics.member import MemberEncoding
 from ..spec import expr as E
 from ..spec import ir
 from ..spec.observables import (
+    FORMATION_CONSTANTS,
+    FORMATION_COUNTS,
     GROUND_COMMAND_KINDS,
     LINK_FIELDS,
     MEMBER_FIELDS,
     Vocabulary,
+    link_directions,
     link_name,
     next_name,
     state_symbols,
@@ -90,18 +93,43 @@ def link_values(enc: MemberEncoding, channel: Sequence[Slot], receiver: dict) ->
     return values
 
 
+def formation_values(enc: MemberEncoding, per_member: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """The counts over the members (``formation.active`` ...) and the spec's constants."""
+    ops = enc.ops
+    one, zero = ops.int(1), ops.int(0)
+    active = enc.role_c(enc.active)
+    tests = {"active": [ops.eq(v["role"], active) for v in per_member],
+             "maneuvering": [v["maneuvering"] for v in per_member],
+             "autonomous": [v["autonomous"] for v in per_member],
+             "running": [v["running"] for v in per_member]}
+    assert tuple(tests) == FORMATION_COUNTS
+    out: dict[str, Any] = {}
+    for name, terms in tests.items():
+        total = zero
+        for t in terms:
+            total = ops.add(total, ops.ite(t, one, zero))
+        out[name] = total
+    out["max_active"] = ops.int(enc.spec.role_switch.max_active)
+    out["size"] = ops.int(len(per_member))
+    assert tuple(out) == (*FORMATION_COUNTS, *FORMATION_CONSTANTS)
+    return out
+
+
 def state_env(enc: MemberEncoding, ids: Sequence[str], members: Sequence[dict],
               channels: Sequence[Sequence[Slot]]) -> dict[str, Any]:
-    """Name -> term for every observable of one formation state. ``channels[x]`` carries the
-    messages member ``x`` sent to the other (two members)."""
+    """Name -> term for every observable of one formation state. ``channels[c]`` carries the
+    messages of direction ``c`` of :func:`~visors_logic.spec.observables.link_directions` (for
+    two members: ``channels[x]`` is what member ``x`` sent to the other)."""
     env: dict[str, Any] = {}
+    per_member = []
     for name, m in zip(ids, members):
-        env.update({f"{name}.{k}": v for k, v in member_values(enc, m).items()})
-    for x, sender in enumerate(ids):
-        for y, receiver in enumerate(ids):
-            if x != y:
-                lv = link_values(enc, channels[x], members[y])
-                env.update({link_name(sender, receiver, k): v for k, v in lv.items()})
+        values = member_values(enc, m)
+        per_member.append(values)
+        env.update({f"{name}.{k}": v for k, v in values.items()})
+    env.update({f"formation.{k}": v for k, v in formation_values(enc, per_member).items()})
+    for c, (x, y) in enumerate(link_directions(len(ids))):
+        lv = link_values(enc, channels[c], members[y])
+        env.update({link_name(ids[x], ids[y], k): v for k, v in lv.items()})
     return env
 
 

@@ -26,7 +26,7 @@ from typing import Any
 from ..semantics.member import NONE
 from ..spec import ir
 from . import tables
-from .formation import MEMBERS, FormationModel, Frame
+from .formation import FormationModel, Frame
 
 
 @dataclass(frozen=True)
@@ -75,7 +75,7 @@ def _cam_flown_when_needed(M: FormationModel, f: Frame, g: Frame, outs):
     nominal mode or Safe, unless it already flew one in this episode."""
     enc, ops = M.enc, M.ops
     parts = []
-    for x in MEMBERS:
+    for x in range(len(outs)):
         o, d = outs[x], outs[x]["decision"]
         asked = ops.and_(o["executed"], ops.eq(d["level"], enc.lvl("L3")),
                          ops.eq(d["mode_resp"], enc.mresp("escape")),
@@ -89,7 +89,7 @@ def _safe_response_executed(M: FormationModel, f: Frame, g: Frame, outs):
     enc, ops = M.enc, M.ops
     nominal = M.spec.facts.nominal_modes
     parts = []
-    for x in MEMBERS:
+    for x in range(len(outs)):
         o, d = outs[x], outs[x]["decision"]
         asked = ops.and_(o["executed"], ops.eq(d["mode_resp"], enc.mresp("switch_to_safe")),
                          enc.is_one_of(o["mode_before_fr"], nominal, enc.mode_c))
@@ -105,7 +105,7 @@ def _no_handover_without_link(M: FormationModel, f: Frame, g: Frame, outs):
     mirror = tables.mirror_map(M.spec)
     link = [n for n, m in mirror.items() if n == m]
     parts = []
-    for x in MEMBERS:
+    for x in range(len(outs)):
         o, d = outs[x], outs[x]["decision"]
         switched = ops.and_(o["executed"], ops.eq(d["role_resp"], enc.rresp("send_switch")))
         parts.append(_implies(ops, switched, ops.and_(*[f.inputs[x]["statuses"][n] for n in link])))
@@ -115,7 +115,7 @@ def _no_handover_without_link(M: FormationModel, f: Frame, g: Frame, outs):
 def _one_level(M: FormationModel, f: Frame, g: Frame, outs):
     enc, ops = M.enc, M.ops
     parts = []
-    for x in MEMBERS:
+    for x in range(len(outs)):
         d = outs[x]["decision"]
         lvl = d["level"]
         parts += [
@@ -137,7 +137,7 @@ def _l3_preempts(M: FormationModel, f: Frame, g: Frame, outs):
     enc, ops = M.enc, M.ops
     status = M.spec.fault_response.l3.status
     parts = []
-    for x in MEMBERS:
+    for x in range(len(outs)):
         # An FR call that runs (FD reported a changed diagnosis to running software), with the
         # regime the member is in at that point of the step.
         risk = ops.and_(outs[x]["fr_ran"], f.inputs[x]["statuses"][status],

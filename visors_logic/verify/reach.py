@@ -20,7 +20,7 @@ import z3
 
 from ..spec import ir
 from .engine import Unrolling, _solver
-from .formation import MEMBERS, FormationModel
+from .formation import FormationModel
 
 # kind 'state': fn(model, frame) on frame i; kind 'step': fn(model, frame_i, frame_i+1, outs_i)
 StateTarget = Callable[[FormationModel, Any], Any]
@@ -108,7 +108,7 @@ def _row_fires(k: int):
         enc = M.enc
         rows = M.spec.fault_response.l2.rows
         parts = []
-        for x in MEMBERS:
+        for x in M.members:
             statuses = f.inputs[x]["statuses"]
             first = z3.And(enc.row_matches(rows[k], statuses),
                            *[z3.Not(enc.row_matches(r, statuses)) for r in rows[:k]])

@@ -14,7 +14,7 @@ from typing import Any
 import z3
 
 from ..semantics.member import NONE
-from .formation import MEMBERS, FormationModel, Frame
+from .formation import FormationModel, Frame
 
 
 def _val(model: z3.ModelRef, term) -> Any:
@@ -31,13 +31,13 @@ def _val(model: z3.ModelRef, term) -> Any:
 def decode(fm: FormationModel, trace, names: tuple[str, ...] | None = None) -> dict:
     """A JSON-ready counterexample: {"steps": [...], "failing_step": k, "members": [...]}."""
     model = trace.model
-    names = names or tuple(s.id for s in fm.spec.spacecraft[:2])
+    names = names or tuple(s.id for s in fm.spec.spacecraft)
     healthy = {s.id: s.polarity == "working" for s in fm.spec.statuses}
     steps = []
     for i in range(trace.length):
         f: Frame = trace.frames[i]
         row: dict[str, Any] = {"step": i, "members": [], "links": []}
-        for x in MEMBERS:
+        for x in fm.members:
             m = f.members[x]
             row["members"].append({
                 "id": names[x], "bus": _val(model, m["bus"]), "app_running": _val(model, m["app"]),
@@ -47,14 +47,14 @@ def decode(fm: FormationModel, trace, names: tuple[str, ...] | None = None) -> d
                 "variables": {k: _val(model, v) for k, v in m["vars"].items()},
                 "power_cycles": [_val(model, c) for c in m["cycles"]],
             })
-        for x in MEMBERS:
+        for c, (x, y) in enumerate(fm.directions):
             slots = [{"slot": k, "epoch": _val(model, epoch),
                       "kind": "flag" if _val(model, flag) else "handover"}
-                     for k, (valid, epoch, flag) in enumerate(f.channels[x]) if _val(model, valid)]
-            row["links"].append({"from": names[x], "to": names[1 - x], "in_flight": slots})
+                     for k, (valid, epoch, flag) in enumerate(f.channels[c]) if _val(model, valid)]
+            row["links"].append({"from": names[x], "to": names[y], "in_flight": slots})
         if f.inputs and i < trace.length - 1:
             row["inputs"] = []
-            for x in MEMBERS:
+            for x in fm.members:
                 inp = f.inputs[x]
                 faults = sorted(k for k, t in inp["statuses"].items() if _val(model, t) != healthy[k])
                 ground = _val(model, inp["ground"])
@@ -64,9 +64,15 @@ def decode(fm: FormationModel, trace, names: tuple[str, ...] | None = None) -> d
                     "bus_event": _none(_val(model, inp["bus_event"])),
                     "bus_warning": _val(model, inp["warning"]),
                     "diagnosis_changed": _val(model, inp["changed"]), "unhealthy": faults,
-                    "delivered": [k for k, (valid, _, _) in enumerate(trace.frames[i].channels[1 - x])
-                                  if _val(model, valid) and _val(model, f.link[1 - x]["deliver"][k])],
+                    "delivered": [k for c in fm.into(x)
+                                  for k, (valid, _, _) in enumerate(trace.frames[i].channels[c])
+                                  if _val(model, valid) and _val(model, f.link[c]["deliver"][k])],
                 }
+                if fm.n > 2:  # slot numbers per direction: say which
+                    entry["delivered"] = [{"from": names[fm.directions[c][0]], "slot": k} for c in fm.into(x)
+                                          for k, (valid, _, _) in enumerate(trace.frames[i].channels[c])
+                                          if _val(model, valid) and _val(model, f.link[c]["deliver"][k])]
+                    entry["peer"] = names[fm.remotes[x][_val(model, inp["peer"])]]
                 if ground and ground.startswith("role__"):
                     entry["ground_epoch"] = _val(model, inp["ground_epoch"])
                 row["inputs"].append(entry)
