@@ -8,6 +8,11 @@ the FPP enums of :mod:`.fprime`, and the functions that read them:
 * ``<p>_fr_decide``   - one FR call (FaultResponder.decide: levels in order, L2 first match,
   off-nominal gating); takes the tables by pointer so a component can pass its current
   parameter values instead of the defaults;
+* ``<p>_fr_prepare`` / ``<p>_fr_decide_prepared`` - the same decision on tables prepared once
+  (when the component accepts new parameter values): fallbacks applied, the L1 rules that never
+  apply dropped, each L2 row as care/value bit sets over the statuses, so that a call packs the
+  statuses into a bit set once and matches a row with an AND and a compare per 32-bit word
+  (issue 8: <= 20 ns per call; the scan of the tables takes ~2x that);
 * ``<p>_mode_fire``   - the mission-mode transition function (ModeTable.fire), guards compiled
   from the expression AST to C through the :class:`~visors_logic.spec.expr.Backend` interface;
 * ``<p>_regime_fire``, ``<p>_bus_fire``, ``<p>_role_switch_accepted``;
@@ -167,6 +172,8 @@ def generate(model: Model) -> dict[str, str]:
             problems.append(f"{n} {what}: the C tables index them with uint8_t")
     if any(r.index > 255 for r in model.fr.l2.rows):
         problems.append("an L2 row number above 255")
+    if len(set(model.fr.l2.inputs)) != len(model.fr.l2.inputs):
+        problems.append("an L2 input listed twice: the prepared L2 rows are bit sets over the statuses")
     for v in model.spec.variables:
         if v.type.kind not in ("bool", "int", "enum"):
             problems.append(f"mode variable {v.id!r} has type {v.type}; C holds bool, int and enum")
@@ -381,8 +388,9 @@ class _Writer:
            "    const uint8_t *l2_if_passive;",
            f"    const uint8_t *l2_mode;       /* [l2_n_rows] {P}MODE_RESPONSE_* */",
            "    const int32_t *l2_priority;   /* [l2_n_rows] */",
-           f"}} {p}fr_tables_t;", "",
-           "/* The FD monitor table ([FM] Table 3), one parallel array per column, one row per",
+           f"}} {p}fr_tables_t;", ""])
+        w(self.prepared_typedef())
+        w(["/* The FD monitor table ([FM] Table 3), one parallel array per column, one row per",
            " * condition; the rows of one status are adjacent, in diagnosis order. */",
            "typedef struct {",
            "    uint8_t n_rows;",
@@ -408,6 +416,17 @@ class _Writer:
            " * recommendations, or level none. In the gated (off-nominal) regimes an L1/L2 response",
            " * is executed only if its priority passes episode_priority (-1: none handled yet). */",
            f"void {p}fr_decide(const {p}fr_tables_t *t, const bool statuses[{P}N_STATUSES],",
+           f"    uint8_t role, uint8_t regime, const bool subsystem_on[{P}N_SUBSYSTEMS],",
+           f"    const uint8_t power_cycles[{P}N_SUBSYSTEMS], int32_t episode_priority,",
+           f"    {p}decision_t *out);", "",
+           f"/* The prepared tables of t for {p}fr_decide_prepared (t itself is not kept: prepare again",
+           " * whenever the component accepts new table values, after checking them with",
+           f" * {p}fr_tables_valid, and once for the defaults at start-up). */",
+           f"void {p}fr_prepare(const {p}fr_tables_t *t, {p}fr_prepared_t *p);", "",
+           f"/* {p}fr_decide on prepared tables: the same decision as {p}fr_decide(t, ...) on the",
+           " * tables p was prepared from, in a fraction of its time. Whatever *p holds, it reads in",
+           " * bounds and returns in-range responses. */",
+           f"void {p}fr_decide_prepared(const {p}fr_prepared_t *p, const bool statuses[{P}N_STATUSES],",
            f"    uint8_t role, uint8_t regime, const bool subsystem_on[{P}N_SUBSYSTEMS],",
            f"    const uint8_t power_cycles[{P}N_SUBSYSTEMS], int32_t episode_priority,",
            f"    {p}decision_t *out);", "",
@@ -577,6 +596,216 @@ class _Writer:
             "    }",
             "    return ok;", "}", ""]
 
+    # -- prepared FR tables (fr_prepare / fr_decide_prepared)
+    @property
+    def status_words(self) -> int:
+        """32-bit words of a set of statuses (status s is bit s % 32 of word s / 32)."""
+        return max(1, (len(self.m.statuses) + 31) // 32)
+
+    def prepared_typedef(self) -> list[str]:
+        p, P = self.p, self.P
+        n1, n2 = max(len(self.m.fr.l1.rules), 1), max(len(self.m.fr.l2.rows), 1)
+        return [
+            f"#define {P}STATUS_WORDS {self.status_words}u  /* 32-bit words of a set of statuses: "
+            "status s is bit s % 32 of word s / 32 */", "",
+            f"/* The FR tables prepared by {p}fr_prepare for {p}fr_decide_prepared: derived from a",
+            f" * {p}fr_tables_t, never uplinked. Every fallback above is applied, the L1 rules that",
+            " * never apply are left out, and each L2 row is two sets of statuses: care (the inputs",
+            " * whose cell is 0 or 1) and value (those whose cell is 1). Unused entries are 0. */",
+            "typedef struct {",
+            f"    uint8_t order[3];             /* {P}LEVEL_*, highest first */",
+            f"    uint8_t gate;                 /* {P}GATE_* */",
+            f"    uint8_t l3_status;            /* {P}STATUS_* */",
+            f"    uint8_t l3_if_active;         /* {P}MODE_RESPONSE_* */",
+            "    uint8_t l3_if_passive;",
+            "    int32_t l3_priority;",
+            "    uint8_t l1_n_rules;           /* the rules that can apply, in table order */",
+            "    uint8_t l1_power_cycle_limit;",
+            "    int32_t l1_priority;",
+            f"    uint32_t l1_any[{P}STATUS_WORDS];  /* the statuses of those rules */",
+            f"    uint8_t l1_rule[{n1}];           /* position of the rule in the table */",
+            f"    uint8_t l1_status[{n1}];         /* {P}STATUS_* */",
+            f"    uint8_t l1_subsystem[{n1}];      /* {P}SUBSYSTEM_* */",
+            f"    uint8_t l1_action[{n1}];         /* {P}ACTION_* */",
+            "    uint8_t l2_n_rows;",
+            f"    uint32_t l2_care[{n2}][{P}STATUS_WORDS];",
+            f"    uint32_t l2_value[{n2}][{P}STATUS_WORDS];",
+            f"    int32_t l2_rule[{n2}];           /* row number as printed */",
+            f"    uint8_t l2_if_active[{n2}];      /* {P}ROLE_RESPONSE_* */",
+            f"    uint8_t l2_if_passive[{n2}];",
+            f"    uint8_t l2_mode[{n2}];           /* {P}MODE_RESPONSE_* */",
+            f"    int32_t l2_priority[{n2}];",
+            f"}} {p}fr_prepared_t;", ""]
+
+    def prepared(self) -> list[str]:
+        """``<p>_fr_prepare`` and ``<p>_fr_decide_prepared``: the decision of ``<p>_fr_decide`` with
+        the statuses packed once into bit sets and each L2 row matched by an AND and a compare."""
+        m, p, P = self.m, self.p, self.P
+        words = self.status_words
+        n1, n2 = max(len(m.fr.l1.rules), 1), max(len(m.fr.l2.rows), 1)
+        input_bits: list[list[int]] = [[] for _ in range(words)]
+        for name in m.fr.l2.inputs:
+            k = m.statuses.index(name)
+            input_bits[k // 32].append(k % 32)
+        input_masks = [_mask(bits, [f"{P}STATUS_{upper(m.statuses[32 * w + b])}" for b in bits])
+                       for w, bits in enumerate(input_bits)]
+        pack: list[str] = []
+        for w in range(words):
+            terms = []
+            for b in range(32):
+                k = 32 * w + b
+                if k < len(m.statuses):
+                    term = f"(statuses[{k}] ? 1u : 0u)"
+                    terms.append(term if b == 0 else f"({term} << {b}u)")
+            pack.append(f"    s[{w}] = " + "\n        | ".join(terms) + ";")
+        in_range = f"{p}in_range"
+        return [
+            "/* ---------------------------------------------------------------- prepared fault response */", "",
+            f"void {p}fr_prepare(const {p}fr_tables_t *t, {p}fr_prepared_t *p)", "{",
+            f"    const {p}fr_tables_t *d = &{p}fr_default_tables;",
+            f"    const uint32_t n1 = (t->l1_n_rules < {P}L1_N_RULES) ? t->l1_n_rules : {P}L1_N_RULES;",
+            f"    const uint32_t n2 = (t->l2_n_rows < {P}L2_N_ROWS) ? t->l2_n_rows : {P}L2_N_ROWS;",
+            "    uint32_t j = 0u;", "    uint32_t k;", "    uint32_t i;", "    uint32_t w;",
+            "    for (k = 0u; k < 3u; ++k) {",
+            "        const uint8_t level = t->order[k];",
+            f"        p->order[k] = ((level >= (uint8_t){P}LEVEL_L1) && (level <= (uint8_t){P}LEVEL_L3)) ? level",
+            "            : d->order[k];", "    }",
+            f"    p->gate = {in_range}(t->gate, {P}N_GATES, d->gate);",
+            f"    p->l3_status = {in_range}(t->l3_status, {P}N_STATUSES, d->l3_status);",
+            f"    p->l3_if_active = {in_range}(t->l3_if_active, {P}N_MODE_RESPONSES, d->l3_if_active);",
+            f"    p->l3_if_passive = {in_range}(t->l3_if_passive, {P}N_MODE_RESPONSES, d->l3_if_passive);",
+            "    p->l3_priority = t->l3_priority;",
+            "    p->l1_power_cycle_limit = t->l1_power_cycle_limit;",
+            "    p->l1_priority = t->l1_priority;",
+            f"    for (w = 0u; w < {P}STATUS_WORDS; ++w) {{", "        p->l1_any[w] = 0u;", "    }",
+            f"    for (k = 0u; k < {n1}u; ++k) {{",
+            "        p->l1_rule[k] = 0u;", "        p->l1_status[k] = 0u;", "        p->l1_subsystem[k] = 0u;",
+            "        p->l1_action[k] = 0u;", "    }",
+            "    for (k = 0u; k < n1; ++k) {",
+            "        const uint8_t status = t->l1_status[k];",
+            "        const uint8_t sub = t->l1_subsystem[k];",
+            "        const uint8_t action = t->l1_action[k];",
+            f"        if (((uint32_t)status < {P}N_STATUSES) && ((uint32_t)sub < {P}N_SUBSYSTEMS)",
+            f"            && ((action == {P}ACTION_TURN_OFF) || (action == {P}ACTION_POWER_CYCLE))) {{",
+            "            const uint32_t bit = (uint32_t)1u << ((uint32_t)status % 32u);",
+            "            p->l1_rule[j] = (uint8_t)k;", "            p->l1_status[j] = status;",
+            "            p->l1_subsystem[j] = sub;", "            p->l1_action[j] = action;",
+            "            p->l1_any[(uint32_t)status / 32u] |= bit;",
+            "            ++j;", "        }", "    }",
+            "    p->l1_n_rules = (uint8_t)j;",
+            "    p->l2_n_rows = (uint8_t)n2;",
+            f"    for (k = 0u; k < {n2}u; ++k) {{",
+            f"        for (w = 0u; w < {P}STATUS_WORDS; ++w) {{",
+            "            p->l2_care[k][w] = 0u;", "            p->l2_value[k][w] = 0u;", "        }",
+            "        p->l2_rule[k] = 0;", "        p->l2_if_active[k] = 0u;", "        p->l2_if_passive[k] = 0u;",
+            "        p->l2_mode[k] = 0u;", "        p->l2_priority[k] = 0;", "    }",
+            "    for (k = 0u; k < n2; ++k) {",
+            f"        for (i = 0u; i < {P}L2_N_INPUTS; ++i) {{",
+            "            const uint8_t cell = t->l2_in[i][k];",
+            f"            const uint8_t status = {p}l2_input_status[i];",
+            "            const uint32_t word = (uint32_t)status / 32u;",
+            "            const uint32_t bit = (uint32_t)1u << ((uint32_t)status % 32u);",
+            f"            if (cell == {P}L2_CELL_NOT_WORKING) {{",
+            "                p->l2_care[k][word] |= bit;",
+            f"            }} else if (cell == {P}L2_CELL_WORKING) {{",
+            "                p->l2_care[k][word] |= bit;",
+            "                p->l2_value[k][word] |= bit;",
+            "            } else {",
+            "                /* irrelevant ('-'), and any other value: the input does not decide */",
+            "            }", "        }",
+            "        p->l2_rule[k] = (int32_t)t->l2_row_number[k];",
+            f"        p->l2_if_active[k] = {in_range}(t->l2_if_active[k], {P}N_ROLE_RESPONSES,",
+            f"            (uint8_t){P}ROLE_RESPONSE_NO_SWITCH);",
+            f"        p->l2_if_passive[k] = {in_range}(t->l2_if_passive[k], {P}N_ROLE_RESPONSES,",
+            f"            (uint8_t){P}ROLE_RESPONSE_NO_SWITCH);",
+            f"        p->l2_mode[k] = {in_range}(t->l2_mode[k], {P}N_MODE_RESPONSES,",
+            f"            (uint8_t){P}MODE_RESPONSE_NO_MODE_SWITCH);",
+            "        p->l2_priority[k] = t->l2_priority[k];", "    }", "}", "",
+            f"static bool {p}prepared_l3(const {p}fr_prepared_t *p, const bool *statuses, uint8_t role,",
+            f"    {p}decision_t *out)",
+            "{",
+            "    const uint8_t status = p->l3_status;",
+            "    bool fired = false;",
+            f"    if (((uint32_t)status < {P}N_STATUSES) && statuses[status]) {{",
+            f"        out->level = {P}LEVEL_L3;", f"        out->rule_level = {P}LEVEL_L3;", "        out->rule = 0;",
+            f"        out->mode_response = (int32_t){in_range}((role == {P}ACTIVE_ROLE) ? p->l3_if_active",
+            f"            : p->l3_if_passive, {P}N_MODE_RESPONSES, (uint8_t){P}MODE_RESPONSE_NO_MODE_SWITCH);",
+            "        out->priority = p->l3_priority;", "        fired = true;", "    }",
+            "    return fired;", "}", "",
+            "/* The first rule that applies, looked for only if one of their statuses is set. */",
+            f"static bool {p}prepared_l1(const {p}fr_prepared_t *p, const uint32_t *s, const bool *statuses,",
+            f"    const bool *subsystem_on, const uint8_t *power_cycles, {p}decision_t *out)",
+            "{",
+            f"    const uint32_t n = (p->l1_n_rules < {P}L1_N_RULES) ? p->l1_n_rules : {P}L1_N_RULES;",
+            "    uint32_t any = 0u;", "    uint32_t w;", "    uint32_t j;", "    bool found = false;",
+            f"    for (w = 0u; w < {P}STATUS_WORDS; ++w) {{", "        any |= s[w] & p->l1_any[w];", "    }",
+            "    for (j = 0u; (any != 0u) && (j < n) && !found; ++j) {",
+            "        const uint8_t status = p->l1_status[j];",
+            "        const uint8_t sub = p->l1_subsystem[j];",
+            "        const uint8_t action = p->l1_action[j];",
+            f"        const bool valid = ((uint32_t)status < {P}N_STATUSES) && ((uint32_t)sub < {P}N_SUBSYSTEMS)",
+            f"            && ((action == {P}ACTION_TURN_OFF) || (action == {P}ACTION_POWER_CYCLE))",
+            f"            && ((uint32_t)p->l1_rule[j] < {P}L1_N_RULES);",
+            "        if (valid && statuses[status] && subsystem_on[sub] &&",
+            f"            ((action == {P}ACTION_TURN_OFF) || (power_cycles[sub] < p->l1_power_cycle_limit))) {{",
+            f"            out->level = {P}LEVEL_L1;", f"            out->rule_level = {P}LEVEL_L1;",
+            "            out->rule = (int32_t)p->l1_rule[j];", "            out->subsystem = (int32_t)sub;",
+            "            out->action = (int32_t)action;", "            out->priority = p->l1_priority;",
+            "            found = true;", "        }", "    }", "    return found;", "}", "",
+            "/* The first row whose care statuses have its values; none with every input working. */",
+            f"static bool {p}prepared_l2(const {p}fr_prepared_t *p, const uint32_t *s, uint8_t role,",
+            f"    {p}decision_t *out)",
+            "{",
+            "    /* the statuses the L2 inputs read, as a set */",
+            f"    static const uint32_t input_bits[{P}STATUS_WORDS] = {{",
+            *[f"        {mask}" + ("," if w < words - 1 else "") for w, mask in enumerate(input_masks)],
+            "    };",
+            f"    const uint32_t n = (p->l2_n_rows < {P}L2_N_ROWS) ? p->l2_n_rows : {P}L2_N_ROWS;",
+            "    bool all_working = true;", "    bool found = false;", "    uint32_t w;", "    uint32_t r;",
+            f"    for (w = 0u; w < {P}STATUS_WORDS; ++w) {{",
+            "        all_working = all_working && ((s[w] & input_bits[w]) == input_bits[w]);", "    }",
+            "    for (r = 0u; (r < n) && !all_working && !found; ++r) {",
+            "        uint32_t differ = 0u;",
+            f"        for (w = 0u; w < {P}STATUS_WORDS; ++w) {{",
+            "            differ |= (s[w] ^ p->l2_value[r][w]) & p->l2_care[r][w];", "        }",
+            "        if (differ == 0u) {",
+            f"            const uint8_t role_response = (role == {P}ACTIVE_ROLE) ? p->l2_if_active[r]",
+            "                                                                  : p->l2_if_passive[r];",
+            f"            out->level = {P}LEVEL_L2;", f"            out->rule_level = {P}LEVEL_L2;",
+            "            out->rule = p->l2_rule[r];",
+            f"            out->role_response = (int32_t){in_range}(role_response, {P}N_ROLE_RESPONSES,",
+            f"                (uint8_t){P}ROLE_RESPONSE_NO_SWITCH);",
+            f"            out->mode_response = (int32_t){in_range}(p->l2_mode[r], {P}N_MODE_RESPONSES,",
+            f"                (uint8_t){P}MODE_RESPONSE_NO_MODE_SWITCH);",
+            "            out->priority = p->l2_priority[r];",
+            "            found = true;", "        }", "    }", "    return found;", "}", "",
+            f"void {p}fr_decide_prepared(const {p}fr_prepared_t *p, const bool statuses[{P}N_STATUSES],",
+            f"    uint8_t role, uint8_t regime, const bool subsystem_on[{P}N_SUBSYSTEMS],",
+            f"    const uint8_t power_cycles[{P}N_SUBSYSTEMS], int32_t episode_priority,",
+            f"    {p}decision_t *out)",
+            "{",
+            f"    const bool runs = (regime < {P}N_REGIMES) && {p}regime_fault_response[regime];",
+            f"    uint32_t s[{P}STATUS_WORDS];",
+            "    uint32_t k;", "    bool found = false;",
+            "    /* the statuses as a set, once (no branch per status) */",
+            *pack,
+            f"    {p}decision_clear(out);",
+            "    for (k = 0u; runs && (k < 3u) && !found; ++k) {",
+            "        switch (p->order[k]) {",
+            f"        case {P}LEVEL_L3:", f"            found = {p}prepared_l3(p, statuses, role, out);",
+            "            break;",
+            f"        case {P}LEVEL_L1:",
+            f"            found = {p}prepared_l1(p, s, statuses, subsystem_on, power_cycles, out);",
+            "            break;",
+            f"        case {P}LEVEL_L2:", f"            found = {p}prepared_l2(p, s, role, out);",
+            "            break;",
+            "        default:", "            break;", "        }", "    }",
+            f"    if (found && {p}regime_gated[regime] && (out->level != {P}LEVEL_L3)) {{ /* L3 is never gated */",
+            f"        const bool passes = (p->gate == {P}GATE_HIGHER) ? (out->priority > episode_priority)",
+            "                                                    : (out->priority >= episode_priority);",
+            "        if (!passes) {", f"            out->level = {P}LEVEL_NONE;", "            out->gated = true;",
+            "        }", "    }", "}", ""]
+
     def var_value(self, var: str, value) -> str:
         t = self.var_type[var]
         if t.kind == "enum":
@@ -725,6 +954,7 @@ class _Writer:
            "                                                    : (out->priority >= episode_priority);",
            "        if (!passes) {", f"            out->level = {P}LEVEL_NONE;", "            out->gated = true;",
            "        }", "    }", "}", ""])
+        w(self.prepared())
         w(self.validity())
         # guards
         L.append("/* ---------------------------------------------------------------- mission modes */")

@@ -523,6 +523,230 @@ void visors_fr_decide(const visors_fr_tables_t *t, const bool statuses[VISORS_N_
     }
 }
 
+/* ---------------------------------------------------------------- prepared fault response */
+
+void visors_fr_prepare(const visors_fr_tables_t *t, visors_fr_prepared_t *p)
+{
+    const visors_fr_tables_t *d = &visors_fr_default_tables;
+    const uint32_t n1 = (t->l1_n_rules < VISORS_L1_N_RULES) ? t->l1_n_rules : VISORS_L1_N_RULES;
+    const uint32_t n2 = (t->l2_n_rows < VISORS_L2_N_ROWS) ? t->l2_n_rows : VISORS_L2_N_ROWS;
+    uint32_t j = 0u;
+    uint32_t k;
+    uint32_t i;
+    uint32_t w;
+    for (k = 0u; k < 3u; ++k) {
+        const uint8_t level = t->order[k];
+        p->order[k] = ((level >= (uint8_t)VISORS_LEVEL_L1) && (level <= (uint8_t)VISORS_LEVEL_L3)) ? level
+            : d->order[k];
+    }
+    p->gate = visors_in_range(t->gate, VISORS_N_GATES, d->gate);
+    p->l3_status = visors_in_range(t->l3_status, VISORS_N_STATUSES, d->l3_status);
+    p->l3_if_active = visors_in_range(t->l3_if_active, VISORS_N_MODE_RESPONSES, d->l3_if_active);
+    p->l3_if_passive = visors_in_range(t->l3_if_passive, VISORS_N_MODE_RESPONSES, d->l3_if_passive);
+    p->l3_priority = t->l3_priority;
+    p->l1_power_cycle_limit = t->l1_power_cycle_limit;
+    p->l1_priority = t->l1_priority;
+    for (w = 0u; w < VISORS_STATUS_WORDS; ++w) {
+        p->l1_any[w] = 0u;
+    }
+    for (k = 0u; k < 6u; ++k) {
+        p->l1_rule[k] = 0u;
+        p->l1_status[k] = 0u;
+        p->l1_subsystem[k] = 0u;
+        p->l1_action[k] = 0u;
+    }
+    for (k = 0u; k < n1; ++k) {
+        const uint8_t status = t->l1_status[k];
+        const uint8_t sub = t->l1_subsystem[k];
+        const uint8_t action = t->l1_action[k];
+        if (((uint32_t)status < VISORS_N_STATUSES) && ((uint32_t)sub < VISORS_N_SUBSYSTEMS)
+            && ((action == VISORS_ACTION_TURN_OFF) || (action == VISORS_ACTION_POWER_CYCLE))) {
+            const uint32_t bit = (uint32_t)1u << ((uint32_t)status % 32u);
+            p->l1_rule[j] = (uint8_t)k;
+            p->l1_status[j] = status;
+            p->l1_subsystem[j] = sub;
+            p->l1_action[j] = action;
+            p->l1_any[(uint32_t)status / 32u] |= bit;
+            ++j;
+        }
+    }
+    p->l1_n_rules = (uint8_t)j;
+    p->l2_n_rows = (uint8_t)n2;
+    for (k = 0u; k < 10u; ++k) {
+        for (w = 0u; w < VISORS_STATUS_WORDS; ++w) {
+            p->l2_care[k][w] = 0u;
+            p->l2_value[k][w] = 0u;
+        }
+        p->l2_rule[k] = 0;
+        p->l2_if_active[k] = 0u;
+        p->l2_if_passive[k] = 0u;
+        p->l2_mode[k] = 0u;
+        p->l2_priority[k] = 0;
+    }
+    for (k = 0u; k < n2; ++k) {
+        for (i = 0u; i < VISORS_L2_N_INPUTS; ++i) {
+            const uint8_t cell = t->l2_in[i][k];
+            const uint8_t status = visors_l2_input_status[i];
+            const uint32_t word = (uint32_t)status / 32u;
+            const uint32_t bit = (uint32_t)1u << ((uint32_t)status % 32u);
+            if (cell == VISORS_L2_CELL_NOT_WORKING) {
+                p->l2_care[k][word] |= bit;
+            } else if (cell == VISORS_L2_CELL_WORKING) {
+                p->l2_care[k][word] |= bit;
+                p->l2_value[k][word] |= bit;
+            } else {
+                /* irrelevant ('-'), and any other value: the input does not decide */
+            }
+        }
+        p->l2_rule[k] = (int32_t)t->l2_row_number[k];
+        p->l2_if_active[k] = visors_in_range(t->l2_if_active[k], VISORS_N_ROLE_RESPONSES,
+            (uint8_t)VISORS_ROLE_RESPONSE_NO_SWITCH);
+        p->l2_if_passive[k] = visors_in_range(t->l2_if_passive[k], VISORS_N_ROLE_RESPONSES,
+            (uint8_t)VISORS_ROLE_RESPONSE_NO_SWITCH);
+        p->l2_mode[k] = visors_in_range(t->l2_mode[k], VISORS_N_MODE_RESPONSES,
+            (uint8_t)VISORS_MODE_RESPONSE_NO_MODE_SWITCH);
+        p->l2_priority[k] = t->l2_priority[k];
+    }
+}
+
+static bool visors_prepared_l3(const visors_fr_prepared_t *p, const bool *statuses, uint8_t role,
+    visors_decision_t *out)
+{
+    const uint8_t status = p->l3_status;
+    bool fired = false;
+    if (((uint32_t)status < VISORS_N_STATUSES) && statuses[status]) {
+        out->level = VISORS_LEVEL_L3;
+        out->rule_level = VISORS_LEVEL_L3;
+        out->rule = 0;
+        out->mode_response = (int32_t)visors_in_range((role == VISORS_ACTIVE_ROLE) ? p->l3_if_active
+            : p->l3_if_passive, VISORS_N_MODE_RESPONSES, (uint8_t)VISORS_MODE_RESPONSE_NO_MODE_SWITCH);
+        out->priority = p->l3_priority;
+        fired = true;
+    }
+    return fired;
+}
+
+/* The first rule that applies, looked for only if one of their statuses is set. */
+static bool visors_prepared_l1(const visors_fr_prepared_t *p, const uint32_t *s, const bool *statuses,
+    const bool *subsystem_on, const uint8_t *power_cycles, visors_decision_t *out)
+{
+    const uint32_t n = (p->l1_n_rules < VISORS_L1_N_RULES) ? p->l1_n_rules : VISORS_L1_N_RULES;
+    uint32_t any = 0u;
+    uint32_t w;
+    uint32_t j;
+    bool found = false;
+    for (w = 0u; w < VISORS_STATUS_WORDS; ++w) {
+        any |= s[w] & p->l1_any[w];
+    }
+    for (j = 0u; (any != 0u) && (j < n) && !found; ++j) {
+        const uint8_t status = p->l1_status[j];
+        const uint8_t sub = p->l1_subsystem[j];
+        const uint8_t action = p->l1_action[j];
+        const bool valid = ((uint32_t)status < VISORS_N_STATUSES) && ((uint32_t)sub < VISORS_N_SUBSYSTEMS)
+            && ((action == VISORS_ACTION_TURN_OFF) || (action == VISORS_ACTION_POWER_CYCLE))
+            && ((uint32_t)p->l1_rule[j] < VISORS_L1_N_RULES);
+        if (valid && statuses[status] && subsystem_on[sub] &&
+            ((action == VISORS_ACTION_TURN_OFF) || (power_cycles[sub] < p->l1_power_cycle_limit))) {
+            out->level = VISORS_LEVEL_L1;
+            out->rule_level = VISORS_LEVEL_L1;
+            out->rule = (int32_t)p->l1_rule[j];
+            out->subsystem = (int32_t)sub;
+            out->action = (int32_t)action;
+            out->priority = p->l1_priority;
+            found = true;
+        }
+    }
+    return found;
+}
+
+/* The first row whose care statuses have its values; none with every input working. */
+static bool visors_prepared_l2(const visors_fr_prepared_t *p, const uint32_t *s, uint8_t role,
+    visors_decision_t *out)
+{
+    /* the statuses the L2 inputs read, as a set */
+    static const uint32_t input_bits[VISORS_STATUS_WORDS] = {
+        0x00001fc0u /* VISORS_STATUS_FSW_APP_LOCAL | VISORS_STATUS_ISL_CONNECTED | VISORS_STATUS_FSW_APP_REMOTE | VISORS_STATUS_MANEUVER_PLANNING_LOCAL | VISORS_STATUS_MANEUVER_PLANNING_REMOTE | VISORS_STATUS_MANEUVER_EXECUTION_LOCAL | VISORS_STATUS_MANEUVER_EXECUTION_REMOTE */
+    };
+    const uint32_t n = (p->l2_n_rows < VISORS_L2_N_ROWS) ? p->l2_n_rows : VISORS_L2_N_ROWS;
+    bool all_working = true;
+    bool found = false;
+    uint32_t w;
+    uint32_t r;
+    for (w = 0u; w < VISORS_STATUS_WORDS; ++w) {
+        all_working = all_working && ((s[w] & input_bits[w]) == input_bits[w]);
+    }
+    for (r = 0u; (r < n) && !all_working && !found; ++r) {
+        uint32_t differ = 0u;
+        for (w = 0u; w < VISORS_STATUS_WORDS; ++w) {
+            differ |= (s[w] ^ p->l2_value[r][w]) & p->l2_care[r][w];
+        }
+        if (differ == 0u) {
+            const uint8_t role_response = (role == VISORS_ACTIVE_ROLE) ? p->l2_if_active[r]
+                                                                  : p->l2_if_passive[r];
+            out->level = VISORS_LEVEL_L2;
+            out->rule_level = VISORS_LEVEL_L2;
+            out->rule = p->l2_rule[r];
+            out->role_response = (int32_t)visors_in_range(role_response, VISORS_N_ROLE_RESPONSES,
+                (uint8_t)VISORS_ROLE_RESPONSE_NO_SWITCH);
+            out->mode_response = (int32_t)visors_in_range(p->l2_mode[r], VISORS_N_MODE_RESPONSES,
+                (uint8_t)VISORS_MODE_RESPONSE_NO_MODE_SWITCH);
+            out->priority = p->l2_priority[r];
+            found = true;
+        }
+    }
+    return found;
+}
+
+void visors_fr_decide_prepared(const visors_fr_prepared_t *p, const bool statuses[VISORS_N_STATUSES],
+    uint8_t role, uint8_t regime, const bool subsystem_on[VISORS_N_SUBSYSTEMS],
+    const uint8_t power_cycles[VISORS_N_SUBSYSTEMS], int32_t episode_priority,
+    visors_decision_t *out)
+{
+    const bool runs = (regime < VISORS_N_REGIMES) && visors_regime_fault_response[regime];
+    uint32_t s[VISORS_STATUS_WORDS];
+    uint32_t k;
+    bool found = false;
+    /* the statuses as a set, once (no branch per status) */
+    s[0] = (statuses[0] ? 1u : 0u)
+        | ((statuses[1] ? 1u : 0u) << 1u)
+        | ((statuses[2] ? 1u : 0u) << 2u)
+        | ((statuses[3] ? 1u : 0u) << 3u)
+        | ((statuses[4] ? 1u : 0u) << 4u)
+        | ((statuses[5] ? 1u : 0u) << 5u)
+        | ((statuses[6] ? 1u : 0u) << 6u)
+        | ((statuses[7] ? 1u : 0u) << 7u)
+        | ((statuses[8] ? 1u : 0u) << 8u)
+        | ((statuses[9] ? 1u : 0u) << 9u)
+        | ((statuses[10] ? 1u : 0u) << 10u)
+        | ((statuses[11] ? 1u : 0u) << 11u)
+        | ((statuses[12] ? 1u : 0u) << 12u)
+        | ((statuses[13] ? 1u : 0u) << 13u);
+    visors_decision_clear(out);
+    for (k = 0u; runs && (k < 3u) && !found; ++k) {
+        switch (p->order[k]) {
+        case VISORS_LEVEL_L3:
+            found = visors_prepared_l3(p, statuses, role, out);
+            break;
+        case VISORS_LEVEL_L1:
+            found = visors_prepared_l1(p, s, statuses, subsystem_on, power_cycles, out);
+            break;
+        case VISORS_LEVEL_L2:
+            found = visors_prepared_l2(p, s, role, out);
+            break;
+        default:
+            break;
+        }
+    }
+    if (found && visors_regime_gated[regime] && (out->level != VISORS_LEVEL_L3)) { /* L3 is never gated */
+        const bool passes = (p->gate == VISORS_GATE_HIGHER) ? (out->priority > episode_priority)
+                                                    : (out->priority >= episode_priority);
+        if (!passes) {
+            out->level = VISORS_LEVEL_NONE;
+            out->gated = true;
+        }
+    }
+}
+
 /* ---------------------------------------------------------------- parameter validity */
 
 bool visors_fr_tables_valid(const visors_fr_tables_t *t)

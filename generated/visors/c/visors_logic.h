@@ -322,6 +322,37 @@ typedef struct {
     const int32_t *l2_priority;   /* [l2_n_rows] */
 } visors_fr_tables_t;
 
+#define VISORS_STATUS_WORDS 1u  /* 32-bit words of a set of statuses: status s is bit s % 32 of word s / 32 */
+
+/* The FR tables prepared by visors_fr_prepare for visors_fr_decide_prepared: derived from a
+ * visors_fr_tables_t, never uplinked. Every fallback above is applied, the L1 rules that
+ * never apply are left out, and each L2 row is two sets of statuses: care (the inputs
+ * whose cell is 0 or 1) and value (those whose cell is 1). Unused entries are 0. */
+typedef struct {
+    uint8_t order[3];             /* VISORS_LEVEL_*, highest first */
+    uint8_t gate;                 /* VISORS_GATE_* */
+    uint8_t l3_status;            /* VISORS_STATUS_* */
+    uint8_t l3_if_active;         /* VISORS_MODE_RESPONSE_* */
+    uint8_t l3_if_passive;
+    int32_t l3_priority;
+    uint8_t l1_n_rules;           /* the rules that can apply, in table order */
+    uint8_t l1_power_cycle_limit;
+    int32_t l1_priority;
+    uint32_t l1_any[VISORS_STATUS_WORDS];  /* the statuses of those rules */
+    uint8_t l1_rule[6];           /* position of the rule in the table */
+    uint8_t l1_status[6];         /* VISORS_STATUS_* */
+    uint8_t l1_subsystem[6];      /* VISORS_SUBSYSTEM_* */
+    uint8_t l1_action[6];         /* VISORS_ACTION_* */
+    uint8_t l2_n_rows;
+    uint32_t l2_care[10][VISORS_STATUS_WORDS];
+    uint32_t l2_value[10][VISORS_STATUS_WORDS];
+    int32_t l2_rule[10];           /* row number as printed */
+    uint8_t l2_if_active[10];      /* VISORS_ROLE_RESPONSE_* */
+    uint8_t l2_if_passive[10];
+    uint8_t l2_mode[10];           /* VISORS_MODE_RESPONSE_* */
+    int32_t l2_priority[10];
+} visors_fr_prepared_t;
+
 /* The FD monitor table ([FM] Table 3), one parallel array per column, one row per
  * condition; the rows of one status are adjacent, in diagnosis order. */
 typedef struct {
@@ -397,6 +428,19 @@ extern const uint8_t visors_bt_kind[7];
  * recommendations, or level none. In the gated (off-nominal) regimes an L1/L2 response
  * is executed only if its priority passes episode_priority (-1: none handled yet). */
 void visors_fr_decide(const visors_fr_tables_t *t, const bool statuses[VISORS_N_STATUSES],
+    uint8_t role, uint8_t regime, const bool subsystem_on[VISORS_N_SUBSYSTEMS],
+    const uint8_t power_cycles[VISORS_N_SUBSYSTEMS], int32_t episode_priority,
+    visors_decision_t *out);
+
+/* The prepared tables of t for visors_fr_decide_prepared (t itself is not kept: prepare again
+ * whenever the component accepts new table values, after checking them with
+ * visors_fr_tables_valid, and once for the defaults at start-up). */
+void visors_fr_prepare(const visors_fr_tables_t *t, visors_fr_prepared_t *p);
+
+/* visors_fr_decide on prepared tables: the same decision as visors_fr_decide(t, ...) on the
+ * tables p was prepared from, in a fraction of its time. Whatever *p holds, it reads in
+ * bounds and returns in-range responses. */
+void visors_fr_decide_prepared(const visors_fr_prepared_t *p, const bool statuses[VISORS_N_STATUSES],
     uint8_t role, uint8_t regime, const bool subsystem_on[VISORS_N_SUBSYSTEMS],
     const uint8_t power_cycles[VISORS_N_SUBSYSTEMS], int32_t episode_priority,
     visors_decision_t *out);
