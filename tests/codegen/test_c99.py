@@ -41,8 +41,9 @@ def test_no_dynamic_memory_and_no_recursion(generated, model):
     for banned in ("malloc", "calloc", "realloc", "free(", "alloca", "goto", "stdlib.h", "printf"):
         assert banned not in source, banned
     funcs = _functions(source)
-    assert {"visors_fr_decide", "visors_mode_fire", "visors_fd_step", "visors_regime_fire",
-            "visors_bus_fire", "visors_role_switch_accepted", "visors_fd_reset"} <= set(funcs)
+    assert {"visors_fr_decide", "visors_fr_prepare", "visors_fr_decide_prepared", "visors_mode_fire",
+            "visors_fd_step", "visors_regime_fire", "visors_bus_fire", "visors_role_switch_accepted",
+            "visors_fd_reset"} <= set(funcs)
     calls = {f: {g for g in funcs if re.search(rf"\b{g}\(", body)} for f, body in funcs.items()}
     # The call graph is acyclic (depth-first search over it finds no back edge).
     state: dict[str, int] = {}

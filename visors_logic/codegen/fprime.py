@@ -418,6 +418,11 @@ def _markdown(model: Model, p: _Params, fpp: str, js: str, top: str, deployment:
           "(`FD_CHANNEL` = a status) diagnosed by an earlier row. Booleans are compared as 0.0/1.0.",
           "- `fprime-prm-write dat` writes every parameter of the JSON, zeros and empty values "
           "included (fprime-gds 4.4; the tests write the `.dat` and decode it back equal).",
+          f"- In `{module}.{FR_COMPONENT}` the parameters fill a `{model.name}_fr_tables_t` (C types as "
+          f"the FPP types). When it accepts new values (`{model.name}_fr_tables_valid`), "
+          f"`{model.name}_fr_prepare` derives the prepared tables it passes to "
+          f"`{model.name}_fr_decide_prepared` on every FR call: the decision of `{model.name}_fr_decide` "
+          "on the tables, in about half its time.",
           ""]
     for comp in (FD_COMPONENT, FR_COMPONENT):
         L += [f"## `{module}.{comp}`", "", "| parameter | FPP type | default | spec source | meaning |",
