@@ -44,8 +44,8 @@ void shim_decide_prepared(const pfx_fr_tables_t *t, const bool statuses[PFX_N_ST
 
 # Both decisions on the same tables, compared field by field on N_IN inputs per table: every L2
 # input pattern, the other statuses set with probability 1/4 (so L3 and L1 rules apply often),
-# random roles, regimes (those without fault response too), power states, power-cycle counts
-# around the limit and episode priorities around the spec's priorities.
+# random roles and regimes (those without fault response and one past the last too), power
+# states, power-cycle counts around the limit and episode priorities around the spec's.
 _EQUIVALENCE = r"""
 #include <stdio.h>
 #include <string.h>
@@ -159,8 +159,8 @@ int main(void)
     for (i = 0; i < N_IN; ++i) {
         for (j = 0; j < PFX_N_STATUSES; ++j) st[i][j] = (lcg() % 4u) == 0u;
         for (j = 0; j < PFX_L2_N_INPUTS; ++j) st[i][pfx_l2_input_status[j]] = ((i >> j) & 1u) != 0u;
-        role[i] = (uint8_t)(lcg() % PFX_N_ROLES);
-        regime[i] = (uint8_t)(lcg() % PFX_N_REGIMES);
+        role[i] = (uint8_t)(lcg() % (PFX_N_ROLES + 1u));       /* one past the roles too */
+        regime[i] = (uint8_t)(lcg() % (PFX_N_REGIMES + 1u));   /* and one past the regimes */
         for (j = 0; j < PFX_N_SUBSYSTEMS; ++j) {
             on[i][j] = (lcg() % 5u) != 0u;
             cycles[i][j] = (uint8_t)(lcg() % (pfx_fr_default_tables.l1_power_cycle_limit + 2u));
@@ -281,8 +281,8 @@ int main(void)
             ((unsigned char *)&p)[b] = (unsigned char)v;
             for (i = 0; i < 8u; ++i) {
                 for (j = 0; j < PFX_N_STATUSES; ++j) st[j] = ((i * 7u + j) % (i + 2u)) == 0u;
-                for (role = 0; role < PFX_N_ROLES; ++role) {
-                    for (regime = 0; regime < PFX_N_REGIMES; ++regime) {
+                for (role = 0; role <= PFX_N_ROLES; ++role) {
+                    for (regime = 0; regime <= PFX_N_REGIMES; ++regime) {
                         pfx_decision_t d;
                         pfx_fr_decide_prepared(&p, st, (uint8_t)role, (uint8_t)regime, on, cycles, -1, &d);
                         ++calls;
