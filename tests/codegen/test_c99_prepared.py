@@ -48,12 +48,13 @@ void shim_decide_prepared(const pfx_fr_tables_t *t, const bool statuses[PFX_N_ST
 # states, power-cycle counts around the limit and episode priorities around the spec's.
 _EQUIVALENCE = r"""
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "visors_logic.h"
 
 #define N_IN 384
-#define L1_CAP (PFX_L1_N_RULES + 1u)
-#define L2_CAP (PFX_L2_N_ROWS + 1u)
+#define L1_LEN (PFX_L1_N_RULES > 0u ? PFX_L1_N_RULES : 1u)
+#define L2_LEN (PFX_L2_N_ROWS > 0u ? PFX_L2_N_ROWS : 1u)
 #define N_U8_COLS (4u + PFX_L2_N_INPUTS)  /* row number, if active, if passive, mode, the inputs */
 
 static bool st[N_IN][PFX_N_STATUSES];
@@ -67,13 +68,22 @@ static unsigned long compared;
 
 static uint32_t lcg(void) { seed = seed * 1664525u + 1013904223u; return seed >> 8; }
 
-/* A copy of the default tables whose columns are its own, writable arrays. */
+/* A copy of the default tables whose columns are its own, writable arrays, each allocated on
+ * its own with the table's length (so that ASan sees a read past one). */
 typedef struct {
     pfx_fr_tables_t t;
-    uint8_t l1[3][L1_CAP];
-    uint8_t l2[N_U8_COLS][L2_CAP];
-    int32_t l2_priority[L2_CAP];
+    uint8_t *l1[3];
+    uint8_t *l2[N_U8_COLS];
+    int32_t *l2_priority;
 } tables_t;
+
+static void allocate(tables_t *c)
+{
+    unsigned i;
+    for (i = 0; i < 3u; ++i) c->l1[i] = malloc(L1_LEN);
+    for (i = 0; i < N_U8_COLS; ++i) c->l2[i] = malloc(L2_LEN);
+    c->l2_priority = malloc(sizeof(int32_t) * L2_LEN);
+}
 
 static void copy_defaults(tables_t *c)
 {
@@ -156,6 +166,7 @@ int main(void)
     unsigned i, j, k, v, field;
     const unsigned kmax = PFX_L2_N_ROWS > PFX_L1_N_RULES ? PFX_L2_N_ROWS : PFX_L1_N_RULES;
     tables_t c;
+    allocate(&c);
     for (i = 0; i < N_IN; ++i) {
         for (j = 0; j < PFX_N_STATUSES; ++j) st[i][j] = (lcg() % 4u) == 0u;
         for (j = 0; j < PFX_L2_N_INPUTS; ++j) st[i][pfx_l2_input_status[j]] = ((i >> j) & 1u) != 0u;
@@ -393,10 +404,20 @@ def test_prepared_decision_equals_the_tables_decision_on_every_entry_value(gcc, 
     assert int(out.split()[-1]) > n_fields * 256 * 384  # the harness did compare (it counts)
 
 
+_SANITIZE = ["-O1", "-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer"]
+
+
 def test_prepared_decision_reads_in_bounds_whatever_the_prepared_tables_hold(gcc, model, tmp_path):
-    out = _run_harness(model, _ANY_BYTES, tmp_path, ["-O1", "-g", "-fsanitize=address,undefined",
-                                                      "-fno-sanitize-recover=all", "-fno-omit-frame-pointer"])
+    out = _run_harness(model, _ANY_BYTES, tmp_path, _SANITIZE)
     assert int(out.split()[-1]) > 0
+
+
+@pytest.mark.slow
+def test_prepare_reads_in_bounds_for_every_entry_value(gcc, model, tmp_path):
+    """The equivalence harness again, under ASan/UBSan: fr_prepare (and both decisions) read in
+    bounds for every 8-bit value of every entry and on the random tables (~7 s)."""
+    out = _run_harness(model, _EQUIVALENCE, tmp_path, _SANITIZE)
+    assert int(out.split()[-1]) > (15 + len(model.fr.l2.inputs)) * 256 * 384
 
 
 def test_duplicate_l2_inputs_are_refused(visors_spec):
