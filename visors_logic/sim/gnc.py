@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .roe import RelativeOrbitModel, gve_matrix, rtn_to_roe_matrix
-from .safety import GNC046_HORIZON_S, GNC046_THRESHOLD_M, min_rn_separation, rn_margin
+from .safety import GNC046_HORIZON_S, GNC046_THRESHOLD_M, min_rn_separation, rn_margin, rn_margin_clear
 
 STANDBY_MIN_RN_M = 200.0    # [CONOPS] Table 3
 SCIENCE_MIN_RN_M = 20.0     # [CONOPS] Table 3
@@ -129,6 +129,7 @@ class Navigation:
         self.t_meas = -math.inf
         self.degraded = False
         self.Q = _process_noise(a_m, config.accel_noise)
+        self._q_rn: float | None = None
         self.updates = 0
         self._sigma_of: np.ndarray | None = None
         self._sigma = 0.0
@@ -211,9 +212,12 @@ class Navigation:
 
     @property
     def q_rn(self) -> float:
-        """Growth rate [m^2/s] of the RN variance from the process noise (GNC-046 look-ahead)."""
-        q5 = self.Q[np.ix_([0, 2, 3, 4, 5], [0, 2, 3, 4, 5])]
-        return float(2.0 * np.linalg.eigvalsh(q5)[-1] * self.a ** 2)
+        """Growth rate [m^2/s] of the RN variance from the process noise (GNC-046 look-ahead).
+        (Q and a are constants of the filter: computed once.)"""
+        if self._q_rn is None:
+            q5 = self.Q[np.ix_([0, 2, 3, 4, 5], [0, 2, 3, 4, 5])]
+            self._q_rn = float(2.0 * np.linalg.eigvalsh(q5)[-1] * self.a ** 2)
+        return self._q_rn
 
 
 # ------------------------------------------------------------------ GNC-046
@@ -234,8 +238,13 @@ def time_to_risk(model: RelativeOrbitModel, roe: np.ndarray, cov: np.ndarray, gr
     da and its drift: safety.rn_margin maps the full ROE) minus n sigma is below the threshold.
     sigma: the propagated covariance, grown by the process noise over the look-ahead
     (sqrt(sigma^2 + q_rn tau): no measurement is assumed in the future) plus an optional linear
-    growth."""
+    growth. Most evaluations are settled without the grid: when safety.rn_margin_clear proves the
+    margin above the threshold at every grid time (from the separation at every 10th grid time,
+    a Lipschitz bound between them and a bound of sigma over the horizon) the answer is None, as
+    the grid's would be; otherwise the grid is evaluated as before."""
     tau = np.arange(0.0, c.horizon_s + c.grid_s, c.grid_s)
+    if rn_margin_clear(model, roe, cov, tau, c.threshold_m, c.n_sigma, q_rn_m2_s, growth_m_per_s):
+        return None  # a lower bound of the margin clears the threshold on the whole grid
     sep, sigma = rn_margin(model, roe, cov, tau)
     if q_rn_m2_s:
         sigma = np.sqrt(sigma * sigma + q_rn_m2_s * tau)

@@ -334,6 +334,57 @@ class RelativeOrbitModel:
             (5, 4): 2.0 * kt * T,
         }
 
+    def phases(self, dt_s: np.ndarray) -> tuple[np.ndarray, ...]:
+        """(cos, sin) of (du/dt) dt_s and of (domega/dt) dt_s (the argument of latitude's and the
+        e-vector's turn since the epoch): they depend on the J2 factors and dt_s only, not on the
+        epoch, so a caller evaluating many models of one orbit on one grid computes them once
+        (rn_track's ``phases``)."""
+        tau = np.atleast_1d(np.asarray(dt_s, dtype=float)).ravel()
+        f = self.factors
+        nu = (f.arg_latitude_rate if self.j2 else f.n) * tau
+        rot = (f.argp_rate if self.j2 else 0.0) * tau
+        return np.cos(nu), np.sin(nu), np.cos(rot), np.sin(rot)
+
+    def rn_track(self, roe0: np.ndarray, dt_s: np.ndarray,
+                 phases: tuple[np.ndarray, ...] | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The RN position (r_R, r_N) [m] (K,) each at epoch + dt_s of ROE roe0 at epoch: the same
+        figure as ``rn_rows`` times roe0 plus its drag term (up to round-off), with the STM rows
+        2, 3, 5 (Koenig et al. eq. A6) and the drag response contracted with roe0 first, so it
+        costs a few 1-D operations and no (K, 6) arrays (GNC-046's clearance test, safety.py).
+        ``phases``: self.phases(dt_s) (of this model's factors), when the caller has them."""
+        tau = np.atleast_1d(np.asarray(dt_s, dtype=float)).ravel()
+        x = np.asarray(roe0, dtype=float).reshape(6)
+        da, ex, ey, ix, iy = float(x[0]), float(x[2]), float(x[3]), float(x[4]), float(x[5])
+        c, f = self.chief, self.factors
+        a: np.ndarray | float = c.a_m
+        if self.chief_a_rate_m_s:  # the chief's decay slows u quadratically: no shared phases
+            u = (c.u_rad + (f.arg_latitude_rate if self.j2 else f.n) * tau
+                 - (0.75 * f.n * self.chief_a_rate_m_s / c.a_m) * tau * tau)
+            a = c.a_m + self.chief_a_rate_m_s * tau
+            cu, su = np.cos(u), np.sin(u)
+            _, _, cr, sr = self.phases(tau)
+        else:
+            cn, sn, cr, sr = phases if phases is not None else self.phases(tau)
+            c0, s0 = math.cos(c.u_rad), math.sin(c.u_rad)
+            cu, su = c0 * cn - s0 * sn, s0 * cn + c0 * sn
+        rate = self.da_rate_per_s
+        x_da = da + rate * tau
+        if not self.j2:  # Keplerian: the RN-plane ROE are constant but for da's drag drift
+            return a * (x_da - ex * cu - ey * su), a * (ix * su - iy * cu)
+        kap, big_g = f.kappa, 1.0 / f.eta ** 2
+        Q, S, T = f.Q, f.S, f.T
+        exi, eyi = c.e_x, c.e_y
+        exf, eyf = exi * cr - eyi * sr, exi * sr + eyi * cr
+        proj = exi * ex + eyi * ey
+        # rows 2 and 3: the rotated e-vector plus kappa t (e_f x) (3.5 Q da - 4 G Q e_i.de + 5 S dix)
+        # and the drag response 1.75 kappa Q t^2 (e_f x) per unit rate
+        kt = kap * tau
+        w = kt * (3.5 * Q * da - 4.0 * big_g * Q * proj + 5.0 * S * ix) + (1.75 * kap * Q * rate) * tau * tau
+        x_ex = cr * ex - sr * ey + eyf * w
+        x_ey = sr * ex + cr * ey - exf * w
+        x_iy = iy + kt * (3.5 * S * da - 4.0 * big_g * S * proj + 2.0 * T * ix) + (1.75 * kap * S * rate) * tau * tau
+        return a * (x_da - x_ex * cu - x_ey * su), a * (ix * su - x_iy * cu)
+
     def rn_rows(self, dt_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         """The radial and normal rows (K, 6) each of J(a(t), u(t)) Phi(t) at epoch + dt_s: the
         linear map from the epoch ROE to the RN position [m] (roe_to_rtn_matrix rows 0 and 2

@@ -149,6 +149,102 @@ def rn_margin(model: RelativeOrbitModel, roe0: np.ndarray, covariance0: np.ndarr
     return sep, sigma
 
 
+#: Allowance [m] of rn_margin_clear for the round-off between its separation and rn_margin's
+#: (both ~1e-13 m at a kilometre); a margin certified clear is at least this above the threshold.
+CLEAR_TOL_M = 1.0e-6
+
+
+_RN5 = np.array([DA, DEX, DEY, DIX, DIY])
+#: rn_margin_clear's node phases per (orbit rates, grid): the GNC-046 grid is the same all run.
+_PHASES: dict[tuple, tuple[np.ndarray, ...]] = {}
+
+
+def secular_bounds(model: RelativeOrbitModel, roe0: np.ndarray, horizon_s: float) -> tuple[float, float, float]:
+    """(X, V, eps): bounds over 0 <= tau <= horizon_s of |x5(tau)|, |dx5/dtau| [1/s] and
+    ||Phi55(tau)|| - 1, where x5 = (da, dex, dey, dix, diy) of the propagated ROE (J2 STM and the
+    differential-drag response; dlambda does not enter the RN position, nor does it feed the
+    other five) and Phi55 their 5x5 block of the STM.
+
+    Phi55 = R + E with R = diag(1, rot(w tau), 1, 1) orthogonal (w the perigee rate) and E the
+    kappa tau couplings (Koenig et al. eq. A6), so ||Phi55|| <= 1 + ||E||_F; E's rows 2 and 3 are
+    (eyf, -exf) times one row, |(exf, eyf)| = |e| (the chief's e-vector only rotates), and the
+    rotation's derivative is w times a rotation. Every bound is monotonic in tau: taken at the
+    horizon."""
+    x5 = np.asarray(roe0, dtype=float).reshape(6)[_RN5]
+    n0 = float(np.linalg.norm(x5))
+    h = float(horizon_s)
+    rate = abs(model.da_rate_per_s)
+    if not model.j2:
+        eps = deps = w = 0.0
+        d5, dd5 = h, 1.0
+    else:
+        f, c = model.factors, model.chief
+        kap, big_g = abs(f.kappa), 1.0 / f.eta ** 2
+        q, s, tt = abs(f.Q), abs(f.S), abs(f.T)
+        e = math.hypot(c.e_x, c.e_y)
+        w = abs(f.argp_rate)
+        # squared Frobenius norms per kappa tau: rows 2-3 together (|e_f| = e), row 5
+        rows23 = e * e * ((3.5 * q) ** 2 + (4.0 * c.e_x * big_g * q) ** 2 + (4.0 * c.e_y * big_g * q) ** 2
+                          + (5.0 * s) ** 2)
+        row5 = (3.5 * s) ** 2 + (4.0 * c.e_x * big_g * s) ** 2 + (4.0 * c.e_y * big_g * s) ** 2 + (2.0 * tt) ** 2
+        eps = kap * h * math.sqrt(rows23 + row5)
+        # d/dtau (kappa tau e_f) = kappa (e_f + tau w rot(e_f)): |.| = kappa e sqrt(1 + w^2 tau^2)
+        deps = kap * math.sqrt(rows23 * (1.0 + (w * h) ** 2) + row5)
+        # drag response (per unit rate): (tau, 1.75 kappa tau^2 (Q e_f x, S)) and its derivative
+        k = 1.75 * kap
+        d5 = math.sqrt(h * h + (k * h * h) ** 2 * ((e * q) ** 2 + s * s))
+        dd5 = math.sqrt(1.0 + (k * q * e) ** 2 * (4.0 * h * h + (w * h * h) ** 2) + (2.0 * k * s * h) ** 2)
+    return (1.0 + eps) * n0 + rate * d5, (w + deps) * n0 + rate * dd5, eps
+
+
+def rn_margin_clear(model: RelativeOrbitModel, roe0: np.ndarray, covariance0: np.ndarray, dt_s: np.ndarray,
+                    threshold_m: float, n_sigma: float = 3.0, q_rn_m2_s: float = 0.0,
+                    growth_m_per_s: float = 0.0, stride: int = 10) -> bool:
+    """Whether the GNC-046 margin sep - n_sigma (sqrt(sigma^2 + q_rn tau) + growth tau) of
+    rn_margin is provably at least threshold_m + CLEAR_TOL_M at every time of the grid dt_s
+    (ascending, >= 0) -- then a search of that grid finds nothing below the threshold -- from
+    the separation at every ``stride``-th grid time only, no covariance propagation. False means
+    "not shown", not "below".
+
+    Between two such nodes (tau_a, tau_b, h apart) sep >= (sep_a + sep_b - L h) / 2 with L
+    the Lipschitz bound a (u' X + sqrt(2) V) of sep (d/dtau of J(u) x5: the u-derivative of J's
+    rows acts on (de, di) with unit-norm rows, ||J|| = sqrt(2) a; X, V from secular_bounds);
+    sigma <= sqrt(2) a sqrt(lambda_max(P0_55)) (1 + eps) everywhere (the RN rows of J Phi are
+    J5 Phi55; lambda_max bounded by the trace and the largest absolute row sum), and the q_rn
+    and growth terms are largest at tau_b. Models whose chief decays (a varying u rate) are not
+    handled (False)."""
+    tau = np.atleast_1d(np.asarray(dt_s, dtype=float)).ravel()
+    if (tau.size < 2 or model.chief_a_rate_m_s or n_sigma < 0.0 or q_rn_m2_s < 0.0 or tau[0] < 0.0
+            or stride < 1):
+        return False
+    idx = np.arange(0, tau.size, stride)
+    if idx[-1] != tau.size - 1:
+        idx = np.append(idx, tau.size - 1)
+    t = tau[idx]
+    f = model.factors
+    key = (f.arg_latitude_rate, f.argp_rate, model.j2, t.size, t.tobytes())
+    phases = _PHASES.get(key)
+    if phases is None:
+        if len(_PHASES) >= 8:
+            _PHASES.clear()
+        phases = _PHASES[key] = model.phases(t)
+    r_r, r_n = model.rn_track(roe0, t, phases)
+    sep = np.hypot(r_r, r_n)
+    x_max, v_max, eps = secular_bounds(model, roe0, float(t[-1]))
+    a = model.chief.a_m
+    u_rate = model.factors.arg_latitude_rate if model.j2 else model.factors.n
+    lip = a * (abs(u_rate) * x_max + math.sqrt(2.0) * v_max)
+    p55 = np.asarray(covariance0, dtype=float).reshape(6, 6)[_RN5][:, _RN5]
+    # lambda_max of a covariance is at most its trace and its largest absolute row sum
+    lam = max(min(float(np.trace(p55)), float(np.max(np.sum(np.abs(p55), axis=1)))), 0.0)
+    sigma2 = 2.0 * a * a * lam * (1.0 + eps) ** 2
+    tb = t[1:]
+    spread = np.sqrt(sigma2 + q_rn_m2_s * tb) + (growth_m_per_s * tb if growth_m_per_s >= 0.0
+                                                 else growth_m_per_s * t[:-1])
+    lower = 0.5 * (sep[:-1] + sep[1:] - lip * np.diff(t)) - n_sigma * spread
+    return bool(np.all(lower >= threshold_m + CLEAR_TOL_M))
+
+
 def _margin(model, roe0, cov0, t, n_sigma):
     sep, sigma = rn_margin(model, roe0, cov0, t)
     return sep - n_sigma * sigma

@@ -1,0 +1,145 @@
+"""GNC-046's shortcut (safety.rn_margin_clear): a proof that the look-ahead margin stays above the
+threshold on the whole grid, from the separation at every 10th grid time and bounds.
+
+The shortcut may only answer "clear" when the full grid has nothing below the threshold, so
+time_to_risk must give exactly what the grid search alone gives (checked against a copy of the
+grid search on random states, many of them near the threshold), and the bounds it rests on must
+hold on dense samples of the model (roe.py's STM, independent of the bounds' derivation)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from visors_logic.sim import gnc as G
+from visors_logic.sim.roe import ChiefOrbit, RelativeOrbitModel
+from visors_logic.sim.safety import CLEAR_TOL_M, rn_margin, rn_margin_clear, secular_bounds
+
+from .scenarios import A_600_M, INC_SSO_RAD
+
+RN5 = [0, 2, 3, 4, 5]
+RATE = -1.2e-12  # differential-drag rate of da [1/s]: B 0.0088 vs 0.0099 m^2/kg at 600 km (0.7 m/day)
+
+
+def _model(j2: bool = True, rate: float = RATE, e: float = 1e-3, argp: float = 1.2, u0: float = 0.7,
+           inc: float = INC_SSO_RAD) -> RelativeOrbitModel:
+    chief = ChiefOrbit(A_600_M, e * math.cos(argp), e * math.sin(argp), inc, 0.3, u0)
+    return RelativeOrbitModel(chief, j2=j2, da_rate_per_s=rate)
+
+
+def _grid_time_to_risk(model, roe, cov, growth, c: G.RiskConfig, q_rn: float):
+    """time_to_risk's grid search alone (what it computed before the shortcut)."""
+    tau = np.arange(0.0, c.horizon_s + c.grid_s, c.grid_s)
+    sep, sigma = rn_margin(model, roe, cov, tau)
+    if q_rn:
+        sigma = np.sqrt(sigma * sigma + q_rn * tau)
+    margin = sep - c.n_sigma * (sigma + growth * tau)
+    below = np.flatnonzero(margin < c.threshold_m)
+    if below.size == 0:
+        return None
+    k = int(below[0])
+    if k == 0:
+        return 0.0
+    m0, m1 = margin[k - 1], margin[k]
+    return float(tau[k - 1] + (m0 - c.threshold_m) / (m0 - m1) * c.grid_s)
+
+
+def _state(sep_e, sep_i, ang_e, ang_i, da_m, dl_m):
+    return np.array([da_m, dl_m, sep_e * math.cos(ang_e), sep_e * math.sin(ang_e),
+                     sep_i * math.cos(ang_i), sep_i * math.sin(ang_i)]) / A_600_M
+
+
+def _cov(sig_m, corr_seed):
+    rng = np.random.default_rng(corr_seed)
+    a = rng.standard_normal((6, 6))
+    return (sig_m / A_600_M) ** 2 * (a @ a.T / 6.0 + 0.1 * np.eye(6))
+
+
+states = st.tuples(st.floats(0.0, 250.0), st.floats(0.0, 250.0), st.floats(0.0, 2 * math.pi),
+                   st.floats(0.0, 2 * math.pi), st.floats(-3.0, 3.0), st.floats(-200.0, 200.0))
+
+
+@settings(max_examples=150, deadline=None)
+@given(state=states, sig=st.floats(0.001, 3.0), seed=st.integers(0, 1000), q=st.sampled_from([0.0, 3e-6, 1e-4]),
+       growth=st.sampled_from([0.0, 1e-4, 1e-3]), j2=st.booleans(), u0=st.floats(0.0, 2 * math.pi))
+def test_time_to_risk_is_the_grid_search_answer(state, sig, seed, q, growth, j2, u0):
+    model = _model(j2=j2, u0=u0)
+    roe, cov = _state(*state), _cov(sig, seed)
+    c = G.RiskConfig()
+    expect = _grid_time_to_risk(model, roe, cov, growth, c, q)
+    assert G.time_to_risk(model, roe, cov, growth, c, q) == expect
+    if rn_margin_clear(model, roe, cov, np.arange(0.0, c.horizon_s + c.grid_s, c.grid_s), c.threshold_m,
+                       c.n_sigma, q, growth):
+        assert expect is None
+
+
+@settings(max_examples=150, deadline=None)
+@given(state=states, sig=st.floats(0.001, 3.0), seed=st.integers(0, 1000), q=st.sampled_from([0.0, 3e-6]),
+       stride=st.sampled_from([1, 3, 10, 40]))
+def test_the_highest_threshold_shown_clear_is_below_the_grid_minimum(state, sig, seed, q, stride):
+    # "clear" is monotonic in the threshold: bisect for the highest threshold it still shows clear
+    # and compare with the true minimum margin on the grid
+    model = _model()
+    roe, cov = _state(*state), _cov(sig, seed)
+    tau = np.arange(0.0, 86400.0 + 30.0, 30.0)
+    sep, sigma = rn_margin(model, roe, cov, tau)
+    worst = float(np.min(sep - 3.0 * np.sqrt(sigma * sigma + q * tau)))
+    lo, hi = worst - 2000.0, worst + 10.0
+    assert not rn_margin_clear(model, roe, cov, tau, hi, 3.0, q, 0.0, stride)
+    if not rn_margin_clear(model, roe, cov, tau, lo, 3.0, q, 0.0, stride):
+        return
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if rn_margin_clear(model, roe, cov, tau, mid, 3.0, q, 0.0, stride) else (lo, mid)
+    assert lo + CLEAR_TOL_M <= worst
+
+
+def test_the_shortcut_settles_the_nominal_orbits_and_not_a_real_risk():
+    model = _model()
+    science, standby = G.science_roe(A_600_M), G.standby_roe(A_600_M)
+    nav = np.diag((np.array([0.1, 2, 1, 1, 1, 1]) * 0.05 / A_600_M) ** 2)
+    tau = np.arange(0.0, 86400.0 + 30.0, 30.0)
+    for roe in (science, standby):
+        assert rn_margin_clear(model, roe, nav, tau, 5.0, 3.0, 3e-6)
+    # 20 m - 3 (0.05 + 1e-3 t) reaches 5 m near t = 5000 s (test_sim_loop): not clear
+    assert not rn_margin_clear(model, science, nav, tau, 5.0, 3.0, 0.0, 1e-3)
+    # perpendicular e/i vectors pass through the origin every half orbit
+    assert not rn_margin_clear(model, _state(20.0, 20.0, 0.0, math.pi / 2, 0.0, 0.0), nav, tau, 5.0)
+
+
+@pytest.mark.parametrize("j2", [True, False])
+@pytest.mark.parametrize("decay", [0.0, -3e-5])
+def test_rn_track_is_rn_rows_times_the_state(j2, decay):
+    base = _model(j2=j2)
+    model = RelativeOrbitModel(base.chief, j2=j2, da_rate_per_s=RATE, chief_a_rate_m_s=decay)
+    tau = np.linspace(0.0, 86400.0, 577)
+    for roe in (G.science_roe(A_600_M), _state(150.0, 40.0, 0.3, 2.0, 2.5, -60.0)):
+        r, n, drag = model.rn_rows(tau)
+        want_r, want_n = r @ roe + drag[0], n @ roe + drag[1]
+        got_r, got_n = model.rn_track(roe, tau)
+        scale = A_600_M * float(np.linalg.norm(roe))
+        assert np.max(np.abs(got_r - want_r)) < 1e-12 * scale + 1e-12
+        assert np.max(np.abs(got_n - want_n)) < 1e-12 * scale + 1e-12
+
+
+@settings(max_examples=60, deadline=None)
+@given(state=states, e=st.floats(0.0, 0.02), argp=st.floats(0.0, 2 * math.pi), inc=st.floats(0.1, 3.0),
+       rate=st.sampled_from([0.0, RATE, 50 * RATE]), j2=st.booleans())
+def test_secular_bounds_hold_on_dense_samples(state, e, argp, inc, rate, j2):
+    model = _model(j2=j2, rate=rate, e=e, argp=argp, inc=inc)
+    roe = _state(*state)
+    horizon = 86400.0
+    x_max, v_max, eps = secular_bounds(model, roe, horizon)
+    tau = np.linspace(0.0, horizon, 2001)
+    x = model.propagate(roe, tau)[:, RN5]
+    assert np.max(np.linalg.norm(x, axis=1)) <= x_max * (1 + 1e-12) + 1e-300
+    phi = model.stm(tau)[:, RN5][:, :, RN5]
+    assert np.max(np.linalg.norm(phi, ord=2, axis=(1, 2))) <= (1.0 + eps) * (1 + 1e-12)
+    h = 1e-3 * (tau[1] - tau[0])  # the derivative by central differences, well inside the bound's slack
+    mid = 0.5 * (tau[1:] + tau[:-1])
+    dx = (model.propagate(roe, mid + h)[:, RN5] - model.propagate(roe, mid - h)[:, RN5]) / (2 * h)
+    assert np.max(np.linalg.norm(dx, axis=1)) <= v_max * (1 + 1e-6) + 1e-20
