@@ -13,6 +13,7 @@ from __future__ import annotations
 import ctypes
 import dataclasses
 import os
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -320,6 +321,16 @@ int main(void)
 """
 
 
+def _need(tool: str) -> str:
+    found = shutil.which(tool)
+    if found is None:
+        reason = f"{tool} is not installed (apt-get install {tool}; .ci/run installs it)"
+        if os.environ.get("CI"):
+            pytest.fail(reason)
+        pytest.skip(reason)
+    return found
+
+
 def _c_text(text: str, model: Model) -> str:
     return text.replace("pfx_", f"{model.name}_").replace("PFX_", f"{model.name.upper()}_")
 
@@ -331,11 +342,11 @@ def _write(model: Model, out: Path) -> Path:
     return out / Path(c99.relpaths(model)[1]).name
 
 
-def _run_harness(model: Model, harness: str, tmp: Path, flags: list[str]) -> str:
+def _run_harness(model: Model, harness: str, tmp: Path, flags: list[str], cc: str = "gcc") -> str:
     source = _write(model, tmp)
     (tmp / "harness.c").write_text(_c_text(harness, model))
     exe = tmp / "harness"
-    cmd = ["gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", *flags, "-I", str(tmp), str(tmp / "harness.c"),
+    cmd = [cc, "-std=c99", "-Wall", "-Wextra", "-Werror", *flags, "-I", str(tmp), str(tmp / "harness.c"),
            str(source), "-o", str(exe)]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0 and "-fsanitize=address,undefined" in flags and "asan" in proc.stderr.lower():
@@ -389,17 +400,19 @@ def _with_spare_statuses(spec, n: int):
     return dataclasses.replace(spec, statuses=spare + spec.statuses)
 
 
-@pytest.mark.parametrize("which", ["visors", "edited", "two_words"])
+@pytest.mark.parametrize("which", ["visors", "edited", "two_words", "visors_clang"])
 def test_prepared_decision_equals_the_tables_decision_on_every_entry_value(gcc, visors_spec, which, tmp_path):
     """fr_decide_prepared after fr_prepare(t) == fr_decide(t), field by field, for every 8-bit
     value of every 8-bit entry, values around the priorities, random tables, and after t is
-    changed (the prepared tables are a snapshot); entries past the rules and rows are 0."""
-    spec = {"visors": visors_spec, "edited": cases.edited_spec(visors_spec),
+    changed (the prepared tables are a snapshot); entries past the rules and rows are 0. Built
+    by gcc, and for the spec by clang too."""
+    cc = _need("clang") if which == "visors_clang" else "gcc"
+    spec = {"visors": visors_spec, "visors_clang": visors_spec, "edited": cases.edited_spec(visors_spec),
             "two_words": _with_spare_statuses(visors_spec, 30)}[which]
     model = Model(spec)
     words = 2 if which == "two_words" else 1
     assert f"#define {model.name.upper()}_STATUS_WORDS {words}u" in c99.generate(model)[c99.relpaths(model)[0]]
-    out = _run_harness(model, _EQUIVALENCE, tmp_path, ["-O2"])
+    out = _run_harness(model, _EQUIVALENCE, tmp_path, ["-O2"], cc)
     n_fields = 15 + len(model.fr.l2.inputs)
     assert int(out.split()[-1]) > n_fields * 256 * 384  # the harness did compare (it counts)
 
