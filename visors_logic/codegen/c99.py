@@ -657,7 +657,7 @@ class _Writer:
                 if k < len(m.statuses):
                     term = f"(statuses[{k}] ? 1u : 0u)"
                     terms.append(term if b == 0 else f"({term} << {b}u)")
-            pack.append(f"    s[{w}] = " + "\n        | ".join(terms) + ";")
+            pack.append(f"    s[{w}] = " + ("\n        | ".join(terms) or "0u") + ";")
         in_range = f"{p}in_range"
         return [
             "/* ---------------------------------------------------------------- prepared fault response */", "",
