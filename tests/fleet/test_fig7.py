@@ -2,70 +2,128 @@
 
 Setup as the paper: free-body 2D dynamics, constant biases 20-25 uN, 1 uN white noise, 1 mN
 thrusters, 0.25 Hz AFF, e_max = 1 m (mass, not in the paper: 50 kg; a pseudo-random sparse
-aperture of radius 100 m). Runs of 12 h (tick 4 s), RMS formation error (against the true
-centralised centre) / mean delta-v per spacecraft, seeds 3, 4, 5:
+aperture of radius 100 m). Switched: one sensor, the schedule of Section III.B (for W_i = I and
+period N - 1 the optimum is every remote once, i.e. round robin); LF: member 0 leads
+(q = infinity, never maneuvers), the followers sense it alone and hold their slot from it.
+Runs of 12 h (tick 4 s). Two readings of "RMS position error" (the paper does not define it):
+*own* = |true e_ii| (Eq. 15 on the true states: each member's error from the centre its
+architecture tells it to hold; for LF the followers' error from the leader and 0 for the
+leader) and *centroid* = the error from the true centralised centre of Ref. 13 (the best-fit
+translation of the whole formation; the same as *own* for W_i = I). Mean delta-v per member.
 
-=====================  ==========================================================
-switched unweighted    0.57, 0.56, 0.56 m / 83, 66, 97 mm/s  (ring, seed 3: 0.56 m / 77 mm/s)
-leader-follower        0.35, 0.36, 0.39 m / 82, 62, 88 mm/s  (ring, seed 3: 0.35 m / 82 mm/s)
-switched, W_i = Y_i    diverges (100 m+ after 4 h; km after 12 h on the ring)
-switched, decoupled    8.1, 3.7 m / 53, 75 mm/s (seeds 3, 4)
-=====================  ==========================================================
+==========  =====================================  =====================================
+seed        switched, W_i = I: own / fuel           LF: own, centroid / fuel
+==========  =====================================  =====================================
+3           0.518 m / 78.4 mm/s  (before 0.568/83.0)  0.444, 0.346 m / 81.9 mm/s
+4           0.526 / 64.7  (0.555/65.9)                0.450, 0.364 / 62.3
+5           0.547 / 96.7  (0.559/96.6)                0.450, 0.392 / 88.3
+6           0.497 / 79.1  (0.561/93.1)                0.444, 0.424 / 75.8
+7           0.545 / 87.6                              0.456, 0.375 / 80.6
+8           0.542 / 82.1                              0.462, 0.321 / 96.0
+==========  =====================================  =====================================
 
-Reproduced: the switched architecture keeps the formation inside the 1 m ellipse with a single
-sensor per spacecraft, with about the fuel of leader-follower (switched / LF = 1.01, 1.06, 1.09;
-0.94 on a ring). Not reproduced: switched beating leader-follower in RMS position error (our
-centroid-based error favours leader-follower: its followers' drifts relative to the leader
-share the leader's bias, which the centroid removes), a robust fuel saving of switched over
-leader-follower (with this min-time controller the fuel per firing is fixed and the firing rate
-goes as the square root of the differential bias, nearly equal in the two), and the weighted
-case's fuel ordering (more than LF for seed 4, less for seed 3). The tests pin what holds and
-record the paper's RMS claim as a strict expected failure.
+"before": the controller planned its maneuver as if its local centre stood still; with Eq. 17
+the centre moves with the member by q/(n + q) of its displacement (1/8 here), so it stopped
+1/8 of the way short with 1/8 of its drift rate left (:mod:`visors_logic.fleet.control`).
+W_i = Y_i (switched weighted) diverges: 4-5 km RMS, 1.2-1.3 m/s after 12 h, seeds 3-8.
+
+Reproduced: the single-sensor switched fleet holds the 1 m ellipse; W_i = Y_i costs more fuel
+than both (the paper's "increased fuel usage for the weighted case", here because its loop
+diverges); noiseless sensors make the eight local centres one point, the centralised one.
+Not reproduced: switched beating LF in RMS error, under either reading (own: 0.50-0.55 against
+0.44-0.46 m in every seed). Why, in this model: an LF follower's reference, the leader, never
+maneuvers, so between firings the follower's error is a clean parabola from 0 to e_max
+(RMS sqrt(1/5) e_max = 0.45 m over a cycle); with W_i = I every member's centre is the fleet
+mean, which jumps by 1/8 of every other member's ~1 m maneuver, so each member's error
+random-walks in steps of ~0.12 m (7 per cycle) on top of its parabola, toward the uniform
+ramp's sqrt(1/3) e_max = 0.58 m. Nor a fuel saving of switched over LF: with the minimum-time
+controller each firing costs about 2 sqrt(a e_max) = 9 mm/s whatever the bias, so fuel goes as
+the firing count, and switched / LF = 0.96, 1.04, 1.10, 1.04, 1.09, 0.86 (mean 1.01) over the
+seeds: no systematic difference, so no test pins the direction.
 """
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from visors_logic.fleet.sim import FleetConfig, run
 
-HOURS = 3.0
+HOURS = 12.0
+SEEDS = (3, 4)
 
 
-def _run(**kw):
-    cfg = FleetConfig(n=8, dim=2, duration_s=HOURS * 3600, tick_s=4.0, seed=3, schedule="round_robin", **kw)
+def _run(seed=3, hours=HOURS, **kw):
+    cfg = FleetConfig(n=8, dim=2, duration_s=hours * 3600, tick_s=4.0, seed=seed, schedule="round_robin", **kw)
     return run(cfg)
 
 
 @pytest.fixture(scope="module")
 def runs():
-    return {
-        "switched_unweighted": _run(architecture="switched", weighting="identity"),
-        "leader_follower": _run(architecture="leader_follower", weighting="identity"),
-        "switched_weighted": _run(architecture="switched", weighting="information"),
-    }
+    out = {}
+    for seed in SEEDS:
+        out["switched", seed] = _run(seed, architecture="switched", weighting="identity")
+        out["lf", seed] = _run(seed, architecture="leader_follower", weighting="identity")
+    out["weighted", 3] = _run(3, architecture="switched", weighting="information")
+    return out
 
 
 @pytest.mark.slow
 def test_single_sensor_switching_and_leader_follower_keep_the_formation(runs):
-    for name in ("switched_unweighted", "leader_follower"):
-        res = runs[name]
-        assert res.formation_err.max() < 1.3, name  # 1 m ellipse plus estimation and maneuver time
-        assert res.firings.sum() > 0
-    # unweighted local centres agree to centimetres (the precondition of the monitor)
-    assert runs["switched_unweighted"].centre_spread.max() < 0.2
-    # fuel within 15% of each other (12 h runs: 83 vs 82 mm/s; ring: 77 vs 82)
-    su, lf = runs["switched_unweighted"].fuel_m_s.mean(), runs["leader_follower"].fuel_m_s.mean()
-    assert abs(su - lf) < 0.15 * max(su, lf)
+    for arch in ("switched", "lf"):
+        for seed in SEEDS:
+            res = runs[arch, seed]
+            assert res.formation_err.max() < 1.3, (arch, seed)  # 1 m ellipse + estimation and maneuver time
+            assert res.local_err.max() < 1.3, (arch, seed)
+            assert res.firings.sum() > 0
+        # the leader never maneuvers and its own error is zero by definition
+    for seed in SEEDS:
+        assert runs["lf", seed].firings[0] == 0 and runs["lf", seed].local_err[:, 0].max() == 0.0
+        # W_i = I: a member's own error is its error from the fleet mean
+        sw = runs["switched", seed]
+        assert np.allclose(sw.local_err, sw.formation_err, atol=1e-9)
+        # unweighted local centres agree to centimetres (the precondition of the monitor)
+        assert sw.centre_spread.max() < 0.2
+
+
+@pytest.mark.slow
+def test_fuel_weighted_costs_more_and_switched_matches_leader_follower(runs):
+    # [AFF] Fig. 7: "... with decreased fuel usage for the unweighted case and increased fuel
+    # usage for the weighted case". The weighted part holds (its loop diverges: see the
+    # module docstring); switched against LF is within 15% (fuel ~ firing count here).
+    wt = runs["weighted", 3].fuel_m_s.mean()
+    for seed in SEEDS:
+        su, lf = runs["switched", seed].fuel_m_s.mean(), runs["lf", seed].fuel_m_s.mean()
+        assert abs(su - lf) < 0.15 * max(su, lf), seed
+    assert wt > runs["switched", 3].fuel_m_s.mean() and wt > runs["lf", 3].fuel_m_s.mean()
 
 
 @pytest.mark.slow
 def test_literal_information_weighting_lets_the_local_centres_drift_apart(runs):
     # Finding (visors_logic/fleet/centre.py): with W_i = Y_i the local centres drift apart.
-    assert runs["switched_weighted"].centre_spread.max() > 5 * runs["switched_unweighted"].centre_spread.max()
+    assert runs["weighted", 3].centre_spread.max() > 5 * runs["switched", 3].centre_spread.max()
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="[AFF] Fig. 7: switched beats LF in RMS position error - not reproduced "
-                                       "with the centroid-based error (see the module docstring)")
+def test_noiseless_sensors_give_one_local_centre_the_centralised_one():
+    # [AFF] Section III.A: "for noiseless sensors, each local virtual center calculation reduces
+    # to an identical state that is equivalent to the centralized solution" - here in the Fig. 7
+    # closed loop (single switched sensor, biases, 1 uN noise), after the first schedule
+    # cycles (the filters start 5 cm off). With the 2 cm / 1 arcsec sensor they differ by cm.
+    quiet = _run(3, hours=1.0, architecture="switched", weighting="identity", noiseless=True)
+    noisy = _run(3, hours=1.0, architecture="switched", weighting="identity")
+    after = quiet.t >= 120.0
+    assert quiet.centre_spread[after].max() < 1e-4
+    assert quiet.centre_err[after].max() < 1e-4
+    assert noisy.centre_spread[after].max() > 100 * quiet.centre_spread[after].max()
+    assert quiet.firings.sum() > 0  # the loop is closed: members maneuver meanwhile
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="[AFF] Fig. 7: switched beats LF in RMS position error - not reproduced: "
+                                       "the W_i = I centre jumps by 1/N of every maneuver, the LF leader never "
+                                       "maneuvers (own error 0.50-0.55 vs 0.44-0.46 m, seeds 3-8; see the docstring)")
 def test_fig7_switched_beats_leader_follower_in_rms_error(runs):
-    assert runs["switched_unweighted"].rms_formation_error() < runs["leader_follower"].rms_formation_error()
+    # the reading most favourable to switched: each member's error from the centre it holds
+    su = np.mean([runs["switched", s].rms_local_error() for s in SEEDS])
+    lf = np.mean([runs["lf", s].rms_local_error() for s in SEEDS])
+    assert su < lf

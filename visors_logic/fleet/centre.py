@@ -126,6 +126,21 @@ def central_centre(states: np.ndarray, refs: np.ndarray, weights: np.ndarray | N
     return (weights[:, None] * dev).sum(axis=0) / weights.sum()
 
 
+def own_authority(weighting: str, q: np.ndarray, n_used: np.ndarray, n_remote: int) -> np.ndarray:
+    """g_i = (Q_i + S)^-1 S (a scalar here): how much of member i's own displacement shows in
+    its local error e_ii, the centre of Eq. 17 moving with it by the rest (see
+    :mod:`.control`). ``q`` (N,) (inf = leader: g = 1, it never maneuvers), ``n_used`` (N,):
+    the remotes each member's centre uses (``mask``). W_i = I: Q_i = q_i I, S = n I, so
+    g = n / (n + q); W_i = Y_i with Q_i of Eq. 19: Q_i = q_i/(N-1) S, so g = (N-1)/(N-1+q_i)."""
+    q = np.asarray(q, dtype=float)
+    finite = np.where(np.isinf(q), 0.0, q)
+    if weighting == "identity":
+        g = np.asarray(n_used, dtype=float) / np.maximum(n_used + finite, 1e-300)  # leader: 0/0
+    else:
+        g = np.full(len(q), float(n_remote)) / (n_remote + finite)
+    return np.where(np.isinf(q), 1.0, g)
+
+
 def _decouple_mask(n_remote: int, s: int) -> np.ndarray:
     """1 where an entry of Y couples two positions or two velocities, 0 where it couples a
     position with a velocity."""

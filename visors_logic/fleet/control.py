@@ -12,7 +12,21 @@ from s = -e (the member's offset from its slot), s' = -e' to the origin, compute
 sum_k (e_k / e_max_k)^2 > 1 and flown open loop to its end (the plan is broadcast, assumption 4
 of Section III). Switch times (:func:`min_time_profile`): with sigma = s + s'|s'|/(2a) > 0,
 u = -a for t1 = (s' + sqrt(s'^2/2 + a s))/a then +a for t2 = sqrt(s'^2/2 + a s)/a (mirrored
-for sigma < 0). Within a control tick the thrust is applied as its exact mean over the tick
+for sigma < 0).
+
+Authority on the local error: member i's own thrust moves its local centre too. With the
+centre of Eq. 17, shifting member i by delta shifts every relative state x_ji by -delta, so
+x_ci moves by -(Q_i + S)^-1 S delta and e_ii = x_ci + r_ic (Eq. 15) by the same: the error
+obeys e_ii'' = -g_i u_i + (biases, other members' thrust), g_i = (Q_i + S)^-1 S. With
+W_i = I (Q_i = q_i I, S = n I over the n remotes it uses) g_i = n / (n + q_i), 7/8 for the
+unweighted 8-spacecraft fleet of Fig. 7; with Eq. 19 (Q_i = q_i/(N-1) S) g_i = (N-1)/(N-1+q_i);
+a follower that uses the leader alone (q_i = 0) has g_i = 1. The maneuver is the minimum-time
+profile *of the error* ("switch times ... defined as a function of starting and end points of
+the state error", Section III), i.e. of s'' = g_i u with |u| <= a (``authority`` = g_i); planned
+with g_i = 1 it would stop 1 - g_i of the way short (1/N in Fig. 7: the centre follows the member)
+and leave 1 - g_i of the drift rate it nulled.
+
+Within a control tick the thrust is applied as its exact mean over the tick
 (:meth:`EllipsoidController.accel`), so the delta-v of a switch inside a tick is exact.
 """
 from __future__ import annotations
@@ -35,9 +49,11 @@ def min_time_profile(s: np.ndarray, v: np.ndarray, a: float) -> tuple[np.ndarray
 class EllipsoidController:
     """The N members' controllers (vectorised): plans, broadcast commands, fuel."""
 
-    def __init__(self, n: int, dim: int, accel_max: float, e_max: np.ndarray):
+    def __init__(self, n: int, dim: int, accel_max: float, e_max: np.ndarray,
+                 authority: np.ndarray | None = None):
         self.n, self.dim = n, dim
         self.a = accel_max
+        self.authority = np.ones(n) if authority is None else np.asarray(authority, dtype=float)
         self.e_max = np.asarray(e_max, dtype=float)
         self.t0 = np.zeros(n)
         self.sign = np.zeros((n, dim))
@@ -59,7 +75,7 @@ class EllipsoidController:
         left the ellipsoid and none is in progress. Returns whether it fired."""
         if not self.enabled[i] or self.busy(i, t) or not self.outside(e):
             return False
-        sign, t1, t2 = min_time_profile(-e, -edot, self.a)
+        sign, t1, t2 = min_time_profile(-e, -edot, self.a * self.authority[i])
         self.t0[i], self.sign[i], self.t1[i], self.t2[i] = t, sign, t1, t2
         self.end[i] = t + float((t1 + t2).max())
         self.firings[i] += 1

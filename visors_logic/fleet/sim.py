@@ -23,6 +23,12 @@ carry no information and "may be reduced"). Seconds per simulated hour (3D, CRTB
 ticks, shared 2-core machine, ``benchmarks/bench_fleet.py``, results/fleet.json): 5.9 (N = 2),
 5.3 (4), 7.9 (8), 29.9 (16); the truth propagation is 67%, 65%, 57% and 22% of it.
 
+Errors recorded (the paper's Fig. 7 "RMS position error" is not defined there): ``formation_err``
+against the true centralised centre (the best-fit translation of the formation) and
+``local_err``, each member's true e_ii from the centre its architecture tells it to hold (for
+leader-follower: from the leader). Each controller plans with its authority on its own error
+(:func:`.centre.own_authority`, :mod:`.control`).
+
 Faults (item 5 of issue 12): ``no_correction`` (the member stops
 maneuvering and broadcasts no maneuver, still transmitting its AFF signal) and
 ``stuck_thrusters`` (it still plans and broadcasts maneuvers that do not happen).
@@ -38,7 +44,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import aff, relative
-from .centre import local_centres
+from .centre import local_centres, own_authority
 from .control import EllipsoidController
 from .crtbp import DEFAULT_ORDER, Lissajous, Propagator
 from .filter import FilterBank
@@ -124,10 +130,23 @@ class FleetResult:
     filter_updates: int
     wall_s: float
     truth_wall_s: float
+    # (epochs, N) |true e_ii| (Eq. 15): member i's position error from the centre *it* is told to
+    # hold (its own weights and mask, Eq. 17, applied to the true relative states): for W_i = I
+    # the same as formation_err; for leader-follower the follower's error from the leader and 0
+    # for the leader
+    local_err: np.ndarray
+    # (epochs,) max_i |local centre i - the true centralised centre| (inertial; the unweighted
+    # mean of Ref. 13, which every local centre should equal for W_i = I, [AFF] Section III.A)
+    centre_err: np.ndarray
 
     def rms_formation_error(self, settle_s: float = 0.0) -> float:
         keep = self.t >= settle_s
         return float(np.sqrt(np.mean(self.formation_err[keep] ** 2)))
+
+    def rms_local_error(self, settle_s: float = 0.0) -> float:
+        """RMS over members and epochs of |true e_ii| (see ``local_err``)."""
+        keep = self.t >= settle_s
+        return float(np.sqrt(np.mean(self.local_err[keep] ** 2)))
 
     def summary(self) -> dict:
         c = self.config
@@ -138,6 +157,7 @@ class FleetResult:
             "architecture": c.architecture, "weighting": c.weighting, "sensors": c.sensors,
             "duration_s": c.duration_s, "wall_s": round(self.wall_s, 3),
             "rms_formation_error_m": self.rms_formation_error(),
+            "rms_local_error_m": self.rms_local_error(),
             "max_formation_error_m": float(self.formation_err.max()),
             "rms_estimation_error_m": float(np.sqrt(np.mean(self.est_err ** 2))),
             "max_centre_spread_m": float(self.centre_spread.max()),
@@ -252,7 +272,9 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
     r_remote = refs[others]  # (N, N-1, s)
     rows = np.arange(n)
     sched = [np.asarray(sq) for sq in schedules]
-    ctrl = EllipsoidController(n, dim, accel_max, np.full(dim, cfg.e_max_m))
+    n_used = np.full(n, n_remote) if mask is None else mask.sum(axis=1)
+    ctrl = EllipsoidController(n, dim, accel_max, np.full(dim, cfg.e_max_m),
+                               own_authority(cfg.weighting, q_of, n_used, n_remote))
     mon = CorrectionMonitor(n, dim, np.full(dim, cfg.e_max_m), cfg.monitor)
     faults = sorted(cfg.faults, key=lambda f: f.at_s)
     stuck = np.zeros(n, dtype=bool)
@@ -261,6 +283,7 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
     hist = np.zeros((ticks_per_aff, n, dim))
     fuel = np.zeros(n)
     rec_t, rec_err, rec_est, rec_spread, rec_cost = [], [], [], [], []
+    rec_loc, rec_cerr = [], []
     updates = 0
     truth_wall = 0.0
     epoch = 0
@@ -330,10 +353,15 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
         d = centres[:, None, :] - centres[None, :, :]
         rec_spread.append(float(np.sqrt((d * d).sum(axis=2)).max()))
         rec_cost.append(costs)
+        st = np.hstack([pos, vel])
+        x_true = (st[others] - st[:, None, :]).reshape(n, -1)
+        xc_true = local_centres(x_true, bank.Y, r_local, r_remote, cfg.weighting, q_of, mask)
+        rec_loc.append(np.linalg.norm((xc_true + r_local)[:, :dim], axis=1))
+        rec_cerr.append(float(np.linalg.norm(centres - c_true, axis=1).max()))
         epoch += 1
         if progress is not None and epoch % 100 == 0:
             progress(te / cfg.duration_s)
     del origin_r
     return FleetResult(cfg, np.array(rec_t), np.array(rec_err), np.array(rec_est), np.array(rec_spread),
                        np.array(rec_cost), fuel, ctrl.firings.copy(), mon, schedules, updates,
-                       time.perf_counter() - wall0, truth_wall)
+                       time.perf_counter() - wall0, truth_wall, np.array(rec_loc), np.array(rec_cerr))
