@@ -264,7 +264,10 @@ class Simulation:
         n_steps = int(round(sc.duration_s))
         rec_every = max(1, int(round(sc.record_step_s)))
         rec_t = np.arange(0, n_steps + 1, rec_every, dtype=float)
-        sigma = np.zeros((rec_t.size, 2))
+        # the recorded nav sigmas, as segments (first record index, token of each member): a
+        # token is the filter's covariance (sigma_token), the sigmas are computed for all at the
+        # end in one batched call (_sigmas)
+        sig_segments: list[tuple[int, Any, Any]] = []
         starts = sorted(sc.faults, key=lambda f: f.at_s)
         ends = sorted([f for f in sc.faults if f.duration_s is not None], key=lambda f: f.end_s)
         ground = sorted(sc.ground, key=lambda g: g.at_s)
@@ -279,6 +282,9 @@ class Simulation:
         active_role = rt.active
         mem = self.members
         order = [mem[m] for m in self.ids]
+        # per member: what its sigma now will be computed from (events.py records changes too)
+        tokens = self._sigma_tokens = [getattr(ms.nav, "sigma_token", None) or (lambda nav=ms.nav: float(nav.sigma))
+                                       for ms in order]
         l2_rows: dict[str, dict] = {m: {} for m in self.ids}
         app_down_row = next((f"l2.row{r.index}" for r in self.spec.fault_response.l2.rows
                              if r.pattern.startswith("0") and set(r.pattern[1:]) <= {"-"}), None)
@@ -393,11 +399,11 @@ class Simulation:
                     if ms.nav.measurement_due(t, self._nav_degraded(ms, t)):
                         ms.nav.update(t, plant.mean_roe(t), plant.model_at(t))
                     if ms.agent.state.app_running:
-                        if ms.risk.due(t, ms.nav.sigma):
+                        if ms.risk.due_for(t, ms.nav):
                             self._evaluate_risk(ms, t)
                         self._gnc_events(ms, t, events)
             if k_rec < rec_t.size and step == rec_t[k_rec]:
-                sigma[k_rec] = (order[0].nav.sigma, order[1].nav.sigma)
+                sig_segments.append((k_rec, tokens[0](), tokens[1]()))
                 k_rec += 1
             if progress and step % prog_every == 0:
                 progress(step / max(1, n_steps))
@@ -413,7 +419,7 @@ class Simulation:
                 bounds.extend(at for ms in order for at in ms.timers.values())
                 t_next, limit = stepper.quiet_until(step, before, outs, next_nav, min(bounds))
                 if limit >= step + 1:
-                    now = (order[0].nav.sigma, order[1].nav.sigma)
+                    now = (tokens[0](), tokens[1]())
                     target = t_next if t_next <= limit else t_next - 1
                     reached, gnc_only, sigma_changes = stepper.fast_forward(step, target, next_nav,
                                                                             t_next <= limit)
@@ -428,13 +434,17 @@ class Simulation:
                             both_active_auto += n_skip
                     if man == 2:
                         both_man += n_skip - (1 if gnc_only else 0)
-                    ci = 0
-                    while k_rec < rec_t.size and rec_t[k_rec] < t_next:
-                        while ci < len(sigma_changes) and sigma_changes[ci][0] <= rec_t[k_rec]:
-                            now = sigma_changes[ci][1:]
-                            ci += 1
-                        sigma[k_rec] = now
-                        k_rec += 1
+                    # the records before t_next: the sigmas of the skip's start, then of each change
+                    # from the first record at or after it
+                    k_end = k_rec + int(np.searchsorted(rec_t[k_rec:], t_next, side="left"))
+                    if k_end > k_rec:
+                        sig_segments.append((k_rec, now[0], now[1]))
+                        for change in sigma_changes:
+                            k = k_rec + int(np.searchsorted(rec_t[k_rec:k_end], change[0], side="left"))
+                            if k >= k_end:
+                                break
+                            sig_segments.append((k, change[1], change[2]))
+                        k_rec = k_end
                     # nav slots skipped had nothing due; the next is the first 10 s slot >= t_next
                     if next_nav < t_next:
                         next_nav = next_nav + 10.0 * math.ceil((t_next - next_nav) / 10.0)
@@ -443,6 +453,7 @@ class Simulation:
             step += 1
         rtn, roe = plant.history(rec_t)
         rn = np.hypot(rtn[:, 0], rtn[:, 2])
+        sigma = self._sigmas(order, sig_segments, rec_t.size)
         final = {m: {"bus": ms.agent.state.bus, "app_running": ms.agent.state.app_running,
                      "mode": ms.agent.state.mode, "role": ms.agent.state.role, "regime": ms.agent.state.regime,
                      "epoch": ms.agent.state.epoch} for m, ms in mem.items()}
@@ -460,6 +471,21 @@ class Simulation:
                          final_model=plant.model_at(float(n_steps)), l2_rows=l2_rows)
 
     # ------------------------------------------------------------ pieces
+    @staticmethod
+    def _sigmas(order: list[MemberSim], segments: list[tuple[int, Any, Any]], n: int) -> np.ndarray:
+        """The recorded sigmas (n, 2) from segments (first record, token per member): a segment
+        holds until the next one's first record (a later one with the same start replaces it)."""
+        sigma = np.zeros((n, 2))
+        if not segments:
+            return sigma
+        starts = [seg[0] for seg in segments] + [n]
+        for j, ms in enumerate(order):
+            toks = [seg[1 + j] for seg in segments]
+            resolve = getattr(ms.nav, "sigmas", None)
+            values = resolve(toks) if resolve is not None else np.asarray(toks, float)
+            sigma[starts[0]:, j] = np.repeat(values, np.diff(starts))
+        return sigma
+
     def _power_cycle_repairs(self, ms: MemberSim, st) -> None:
         """A power cycle (L1) clears a non-persistent SW fault of that subsystem."""
         prop = self.meanings.prop_subsystem

@@ -170,7 +170,7 @@ class EventStepper:
         st = ms.agent.state
         if st.app_running:
             r = ms.risk
-            if r.stale or nav.sigma > r.c.regrow_factor * r.sigma_eval:
+            if r.stale or r.regrown(nav):
                 due.append(slot(t))
             else:
                 due.append(slot(r.t_eval + r.c.period_s))
@@ -325,9 +325,9 @@ class EventStepper:
             if ms.nav.measurement_due(float(s), degraded):
                 ms.nav.update(float(s), sim.plant.mean_roe(float(s)), sim.plant.model_at(float(s)))
                 did = True
-        if any(ms.agent.state.app_running and ms.risk.due(float(s), ms.nav.sigma) for ms in members):
+        if any(ms.agent.state.app_running and ms.risk.due_for(float(s), ms.nav) for ms in members):
             if did:
-                changes.append((float(s), *(ms.nav.sigma for ms in members)))
+                changes.append((float(s), *(tok() for tok in sim._sigma_tokens)))
             return "gnc", False
         fired = False
         if s % 60.0 == 0.0:
@@ -337,7 +337,7 @@ class EventStepper:
                 did, moved = did or m, moved or m
                 fired = fired or bool(ms.events)
         if did:
-            changes.append((float(s), *(ms.nav.sigma for ms in members)))
+            changes.append((float(s), *(tok() for tok in sim._sigma_tokens)))
         return ("tick" if fired else ""), moved
 
     @staticmethod

@@ -92,6 +92,7 @@ class NavConfig:
 
 _RN5 = np.array([0, 2, 3, 4, 5])
 _EYE6 = np.eye(6)  # the ROE that enter the RN position (all but dlambda)
+_IX5 = np.ix_(_RN5, _RN5)
 
 
 def _process_noise(a_m: float, accel_noise: float) -> np.ndarray:
@@ -117,6 +118,9 @@ class Navigation:
     uncertainty feeds dlambda).
     """
 
+    #: The last measurement's (model, (meas sigmas), ROE <- RTN map, R in ROE) of any filter.
+    _meas_memo: tuple | None = None
+
     def __init__(self, config: NavConfig, a_m: float, rng: np.random.Generator,
                  x0: np.ndarray | None = None, model: RelativeOrbitModel | None = None, t0: float = 0.0):
         self.c, self.a, self.rng = config, a_m, rng
@@ -130,6 +134,7 @@ class Navigation:
         self.degraded = False
         self.Q = _process_noise(a_m, config.accel_noise)
         self._q_rn: float | None = None
+        self._qdt: tuple[float, np.ndarray] = (0.0, 0.0 * self.Q)  # the last (dt, Q dt)
         self.updates = 0
         self._sigma_of: np.ndarray | None = None
         self._sigma = 0.0
@@ -146,7 +151,10 @@ class Navigation:
         if m.da_rate_per_s != 0.0:
             x = x + m.da_rate_per_s * m.drag_response1(dt)
         self.x = x
-        self.P = phi @ self.P @ phi.T + self.Q * dt
+        qdt = self._qdt
+        if qdt[0] != dt:
+            qdt = self._qdt = (dt, self.Q * dt)
+        self.P = phi @ self.P @ phi.T + qdt[1]
 
     def predict(self, t: float) -> None:
         dt = t - self.t
@@ -167,8 +175,14 @@ class Navigation:
             self._propagate(t - self.t)  # (the model is re-anchored below: no need to re-epoch it)
         self.model = model  # re-anchor the chief from the member's own absolute GNSS
         self.t = t
-        m_inv = rtn_to_roe_matrix(model.chief.a_m, model.chief.u_rad)
-        r = m_inv @ self._r_rtn @ m_inv.T
+        key = (self.c.meas_sigma_m, self.c.meas_sigma_m_s)
+        memo = Navigation._meas_memo  # (the members measure at one t on one model: map and R once)
+        if memo is not None and memo[0] is model and memo[1] == key:
+            m_inv, r = memo[2], memo[3]
+        else:
+            m_inv = rtn_to_roe_matrix(model.chief.a_m, model.chief.u_rad)
+            r = m_inv @ self._r_rtn @ m_inv.T
+            Navigation._meas_memo = (model, key, m_inv, r)
         z = np.asarray(true_mean_roe, float) + m_inv @ (self._r_sd * self.rng.standard_normal(6))
         s_mat = self.P + r
         k = np.linalg.solve(s_mat, self.P).T  # P S^-1 (both symmetric)
@@ -209,6 +223,45 @@ class Navigation:
             self._sigma = float(math.sqrt(2.0 * max(float(np.linalg.eigvalsh(p5)[-1]), 0.0)) * self.a)
             self._sigma_of = self.P
         return self._sigma
+
+    def sigma_exceeds(self, limit: float) -> bool:
+        """``sigma > limit``, mostly without the eigenvalue: lambda_max of the (PSD) RN block is
+        at most its Frobenius norm, which decides when it is below the limit (GNC-046's
+        re-evaluation test, where sigma is typically < 0.9 of the limit)."""
+        if self._sigma_of is not self.P:
+            f = self.P[_IX5].ravel()
+            upper = math.sqrt(2.0 * math.sqrt(max(float(f @ f), 0.0))) * self.a
+            if upper * (1.0 + 1e-9) <= limit:
+                return False
+        return self.sigma > limit
+
+    def sigma_token(self) -> float | np.ndarray:
+        """What the current sigma can be computed from later (:meth:`sigmas`): the covariance
+        itself (never modified in place: every update makes a new one), or sigma if known."""
+        return self._sigma if self._sigma_of is self.P else self.P
+
+    def sigmas(self, tokens: list) -> np.ndarray:
+        """The sigma of each :meth:`sigma_token` (floats pass through), the eigenvalues of all the
+        covariances in one batched call (the same figures as the ``sigma`` property's)."""
+        out = np.zeros(len(tokens))
+        where: dict[int, int] = {}
+        mats: list[np.ndarray] = []
+        rows: list[int] = []
+        cols: list[int] = []
+        for i, tk in enumerate(tokens):
+            if type(tk) is np.ndarray:
+                j = where.get(id(tk))
+                if j is None:
+                    j = where[id(tk)] = len(mats)
+                    mats.append(tk)
+                rows.append(i)
+                cols.append(j)
+            else:
+                out[i] = tk
+        if mats:
+            lam = np.linalg.eigvalsh(np.stack(mats)[:, _RN5][:, :, _RN5])[:, -1]
+            out[rows] = (np.sqrt(2.0 * np.maximum(lam, 0.0)) * self.a)[cols]
+        return out
 
     @property
     def q_rn(self) -> float:
@@ -276,6 +329,17 @@ class CollisionRiskService:
     def due(self, t: float, sigma: float) -> bool:
         return (self.stale or t - self.t_eval >= self.c.period_s
                 or sigma > self.c.regrow_factor * self.sigma_eval)
+
+    def due_for(self, t: float, nav) -> bool:
+        """``due(t, nav.sigma)``, asking the filter for sigma only when the clock does not decide
+        (and through its sigma_exceeds when it has one)."""
+        return self.stale or t - self.t_eval >= self.c.period_s or self.regrown(nav)
+
+    def regrown(self, nav) -> bool:
+        """Whether the filter's sigma grew past regrow_factor times that of the last evaluation."""
+        limit = self.c.regrow_factor * self.sigma_eval
+        exceeds = getattr(nav, "sigma_exceeds", None)
+        return exceeds(limit) if exceeds is not None else nav.sigma > limit
 
     def evaluate(self, t: float, model: RelativeOrbitModel, roe: np.ndarray, cov: np.ndarray,
                  sigma: float, growth: float, q_rn: float = 0.0) -> None:

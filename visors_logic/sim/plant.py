@@ -64,6 +64,7 @@ class RoePlant:
                                       chief.eccentricity) if drag else 0.0
         self.j2, self.da_rate = j2, rate
         self._last: tuple[float, RelativeOrbitModel, np.ndarray] | None = None
+        self._model_memo: tuple[float, RelativeOrbitModel, RelativeOrbitModel] | None = None
         self.segments: list[tuple[float, RelativeOrbitModel, np.ndarray]] = [
             (0.0, RelativeOrbitModel(chief, j2=j2, da_rate_per_s=rate), np.asarray(roe0, float).copy())]
 
@@ -73,9 +74,15 @@ class RoePlant:
         return self.segments[-1][1]
 
     def model_at(self, t: float) -> RelativeOrbitModel:
-        """A relative orbit model with its epoch at ``t`` (for the on-board GNC's predictions)."""
+        """A relative orbit model with its epoch at ``t`` (for the on-board GNC's predictions;
+        the last one is kept: both members' filters measure at the same t and then share it)."""
         t0, model, _ = self.segments[-1]
-        return model.at(t - t0)
+        memo = self._model_memo
+        if memo is not None and memo[0] == t and memo[1] is model:
+            return memo[2]
+        out = model.at(t - t0)
+        self._model_memo = (t, model, out)
+        return out
 
     def roe(self, t: float) -> np.ndarray:
         t0, model, x0 = self.segments[-1]

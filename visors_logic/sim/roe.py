@@ -203,9 +203,19 @@ class RelativeOrbitModel:
 
     def stm1(self, dt_s: float) -> np.ndarray:
         """The STM (6, 6) over one scalar dt_s: stm(dt_s)[0] computed with scalar math (the
-        per-measurement and per-query path of the navigation filter and the plants)."""
-        f = self.factors
+        per-measurement and per-query path of the navigation filter and the plants). The last
+        one is kept per model (both members' filters, anchored on one model, step the same dt):
+        callers must not modify it."""
         tau = float(dt_s)
+        memo = self.__dict__.get("_memo_stm1")
+        if memo is not None and memo[0] == tau:
+            return memo[1]
+        phi = self._stm1(tau)
+        self.__dict__["_memo_stm1"] = (tau, phi)  # (a frozen dataclass: memo beside its fields)
+        return phi
+
+    def _stm1(self, tau: float) -> np.ndarray:
+        f = self.factors
         if not self.j2:
             phi = np.eye(6)
             phi[1, 0] = -1.5 * f.n * tau
@@ -232,20 +242,27 @@ class RelativeOrbitModel:
             [3.5 * kt * S, 0.0, -4.0 * kt * exi * big_g * S, -4.0 * kt * eyi * big_g * S, 2.0 * kt * T, 1.0]])
 
     def drag_response1(self, dt_s: float) -> np.ndarray:
-        """drag_response(dt_s)[0] for one scalar dt_s (scalar math)."""
-        f = self.factors
+        """drag_response(dt_s)[0] for one scalar dt_s (scalar math; the last one kept per model,
+        like stm1's: callers must not modify it)."""
         tau = float(dt_s)
+        memo = self.__dict__.get("_memo_drag1")
+        if memo is not None and memo[0] == tau:
+            return memo[1]
+        f = self.factors
         h = 0.5 * tau * tau
         if not self.j2:
-            return np.array([tau, -1.5 * f.n * h, 0.0, 0.0, 0.0, 0.0])
-        c = self.chief
-        rot = f.argp_rate * tau
-        cos_r, sin_r = math.cos(rot), math.sin(rot)
-        exf = c.e_x * cos_r - c.e_y * sin_r
-        eyf = c.e_x * sin_r + c.e_y * cos_r
-        k = 3.5 * f.kappa * h
-        return np.array([tau, -(1.5 * f.n + 3.5 * f.kappa * (1.0 + f.eta) * f.P) * h, k * eyf * f.Q,
-                         -k * exf * f.Q, 0.0, k * f.S])
+            out = np.array([tau, -1.5 * f.n * h, 0.0, 0.0, 0.0, 0.0])
+        else:
+            c = self.chief
+            rot = f.argp_rate * tau
+            cos_r, sin_r = math.cos(rot), math.sin(rot)
+            exf = c.e_x * cos_r - c.e_y * sin_r
+            eyf = c.e_x * sin_r + c.e_y * cos_r
+            k = 3.5 * f.kappa * h
+            out = np.array([tau, -(1.5 * f.n + 3.5 * f.kappa * (1.0 + f.eta) * f.P) * h, k * eyf * f.Q,
+                            -k * exf * f.Q, 0.0, k * f.S])
+        self.__dict__["_memo_drag1"] = (tau, out)
+        return out
 
     def propagate1(self, roe0: np.ndarray, dt_s: float) -> np.ndarray:
         """propagate(roe0, dt_s)[0] for one scalar dt_s."""
