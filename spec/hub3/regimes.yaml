@@ -20,7 +20,7 @@ regimes:
     title: "Autonomous nominal"
     # "autonomous maneuvers are allowed and autonomous FM safeguards are enabled" ... "The
     # formation will remain in this regime with its current roles until either a fault is
-    # detected, or the ground commands it back". Roles are fixed: one active, one passive.
+    # detected, or the ground commands it back". Roles are fixed: one active, two passive.
     allowed_roles: [[active, passive, passive]]
     autonomous_transitions: true
     fault_response: true

@@ -27,11 +27,13 @@ class StateOfHealth:
 
 @dataclass(frozen=True, slots=True)
 class RoleSwitchCommand:
-    """Sent by an active member that has just demoted itself; promotes a passive receiver."""
+    """Sent by an active member that has just demoted itself; promotes a passive receiver.
+    ``to``: the one member it is for in a formation of more than two ("" with two)."""
 
     sender: str
     epoch: int
     seq: int = 0
+    to: str = ""
 
 
 @dataclass(frozen=True, slots=True)
@@ -42,6 +44,7 @@ class ShutdownNotice:
     delegate: bool
     epoch: int
     seq: int = 0
+    to: str = ""  # the member a delegation is for (more than two members)
 
 
 @dataclass(frozen=True, slots=True)

@@ -81,6 +81,9 @@ class StepInputs:
     ``events`` are on-board triggers from GNC (``orbit_reached``, ``campaign_complete``,
     ``cam_complete``); ``bus_event`` an autonomous bus trigger (``bus_fault``, ``low_battery``,
     ``recharged``, ``deployed``); ``bus_warning`` a ~5 min warning before the bus leaves FRP.
+    ``peer``: in a formation of more than two, the remote whose statuses fill the diagnosis'
+    ``*_remote`` inputs this step (the L2 table runs per pair); a handover the step sends is
+    addressed to it. None with two members (the only remote).
     """
 
     statuses: dict[str, bool]
@@ -90,6 +93,7 @@ class StepInputs:
     inbox: tuple[Message, ...] = ()
     bus_event: str | None = None
     bus_warning: bool = False
+    peer: str | None = None
 
 
 @dataclass(frozen=True, slots=True)

@@ -133,16 +133,16 @@ class Runtime:
                           bool(m["commissioned"]), bool(m["holding"]), bool(m["pending"]), bool(m["demote"]))
 
     # ---------------------------------------------------------------- the step
-    def quiet(self, state: AgentState, inputs: StepInputs) -> bool:
+    def quiet(self, state: AgentState, inputs: StepInputs, me: str = "") -> bool:
         """Whether this cycle provably changes nothing (see the module docstring)."""
         return (not inputs.ground and not inputs.events and inputs.bus_event is None
                 and not inputs.bus_warning and not inputs.diagnosis_changed and self.auto_switch is None
                 and not (state.app_running and (state.demote_pending
                                                  or not inputs.statuses.get(self.app_status, True)))
-                and not any(_role_message(m) for m in inputs.inbox))
+                and not any(_role_message(m) and getattr(m, "to", "") in ("", me) for m in inputs.inbox))
 
     def step(self, state: AgentState, inputs: StepInputs, sender: str = "") -> tuple[AgentState, StepOutputs]:
-        if self.quiet(state, inputs):
+        if self.quiet(state, inputs, sender):
             return state, StepOutputs()
         log: list[str] = []
         messages: list = []
@@ -153,18 +153,19 @@ class Runtime:
             self.ops.fires = self.recorded_fires
         try:
             s = self.to_model(state)
-            for inp in self.substeps(inputs, log):
+            for inp in self.substeps(inputs, log, sender):
                 before = s
                 s, out = self.member.step(s, inp)
                 if self.recording:
                     self.recorded_steps.append((before, inp, out))
                 stopping, delegating, notice_epoch = out["notice"]
                 valid, epoch, is_flag = out["send"]
+                to = inputs.peer or ""  # addressed to the pair's remote (more than two members)
                 if stopping:
-                    messages.append(ShutdownNotice(sender, bool(delegating), int(notice_epoch)))
+                    messages.append(ShutdownNotice(sender, bool(delegating), int(notice_epoch), to=to))
                 elif valid:
                     messages.append(RoleSwitchFlag(sender, int(epoch)) if is_flag
-                                    else RoleSwitchCommand(sender, int(epoch)))
+                                    else RoleSwitchCommand(sender, int(epoch), to=to))
                 if out["fr_ran"]:
                     decision = self._decision(out["decision"], out["fr_regime"], s)
                     if self.recording:
@@ -177,11 +178,14 @@ class Runtime:
             self.ops.log = self.ops.fires = None
         return self.from_model(s), StepOutputs(tuple(messages), decision, tuple(log))
 
-    def substeps(self, inputs: StepInputs, log: list[str] | None = None) -> Iterator[dict]:
-        """The definition's one-command, one-event steps of a cycle (the module docstring)."""
+    def substeps(self, inputs: StepInputs, log: list[str] | None = None, me: str = "") -> Iterator[dict]:
+        """The definition's one-command, one-event steps of a cycle (the module docstring).
+        A role message addressed to another member (``to``, more than two members) is not in
+        this member's inbox: the formation model's channels carry it to its addressee only."""
         ground = [c for c in inputs.ground if self._known_command(c, log)]
         events = [e for e in inputs.events if self._known_event(e, log)]
-        inbox = [(True, m.epoch, isinstance(m, RoleSwitchFlag)) for m in inputs.inbox if _role_message(m)]
+        inbox = [(True, m.epoch, isinstance(m, RoleSwitchFlag)) for m in inputs.inbox
+                 if _role_message(m) and getattr(m, "to", "") in ("", me)]
         last = max(len(ground), 1) - 1  # the step that takes messages, diagnosis, first event
         for i in range(last + max(len(events), 1)):
             command = ground[i] if i < len(ground) else None

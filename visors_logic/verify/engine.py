@@ -178,22 +178,34 @@ def houdini(model: FormationModel, candidates: dict[str, StatePred],
     step = _solver(timeout_ms)
     step.add(trans)
     step.add(*model.assumptions(f, assumptions).values())
+    # Each pass checks every kept candidate under the conjunction kept at the start of the
+    # pass. A candidate that fails there fails under any weaker conjunction too, so it is
+    # dropped at once - and so is every other candidate the same counterexample step falsifies
+    # (read off its model, no query). Passes repeat until one drops nothing: what is left is
+    # inductive relative to itself, the same largest inductive subset as one drop per pass.
     changed = True
     while changed:
         changed = False
         step.push()
         step.add(*kept.values())
         for name in list(kept):
+            if name not in kept:
+                continue
             queries += 1
             step.push()
             step.add(z3.Not(preds_g[name]))
             r = step.check()
+            if r == z3.sat:
+                m = step.model()
+                for other in list(kept):
+                    if other != name and z3.is_false(m.eval(preds_g[other], model_completion=True)):
+                        dropped[other] = "not inductive"
+                        del kept[other]
             step.pop()
             if r != z3.unsat:
                 dropped[name] = "not inductive" if r == z3.sat else f"solver: {r}"
                 del kept[name]
                 changed = True
-                break
         step.pop()
     return HoudiniResult(list(kept), dropped, time.perf_counter() - t0, queries)
 

@@ -480,7 +480,7 @@ def fire(mode: str, variables: tuple, trigger: str, origin: str, role: str, regi
 
 # ---------------------------------------------------------------- regimes, bus, roles
 
-# Allowed (this member, other member) role pairs per regime.
+# Allowed roles per regime, one per spacecraft in mission order (two: this member, the other).
 REGIME_ALLOWED_ROLES = {
     'ground_controlled': (('active', 'active'), ('active', 'passive'), ('passive', 'active'), ('passive', 'passive')),
     'autonomous_nominal': (('active', 'passive'), ('passive', 'active')),

@@ -1,0 +1,31 @@
+# A four-spacecraft hub-and-reflectors formation flown with the VISORS fault-management
+# architecture: the case the FM paper says its strategy covers and its Figure 6 draws.
+#   [FM]     Paletta, Arunkumar, Lightsey, "Development of an Autonomous Distributed Fault
+#            Management Architecture for Spacecraft Formations Involving Proximity Operations".
+#   [CONOPS] Lightsey et al., "Concept of Operations for the VISORS Mission: a Two Satellite
+#            CubeSat Formation Flying Telescope" (AAS GNC 2022).
+#   [AFF]    McLoughlin, Campbell, "Distributed Estimate Fusion Filter for Large Spacecraft
+#            Formations" (seed 002; a hub and many reflectors: Stellar Imager, MAXIM).
+# Every file but this one, roles.yaml, regimes.yaml, assumptions.yaml and properties.yaml is
+# spec/visors's: the member's own logic (FD, FR, modes, bus) does not depend on how many
+# members there are. What changes with N is the role protocol (roles.yaml: the handover is
+# addressed to one remote, the pair the L2 call was about) and what the properties count.
+kind: mission
+name: hub4
+title: "Hub and three reflectors, two maneuvering at once (VISORS fault management, N = 4)"
+description: >
+  [FM] "This multi-agent fault handling strategy can be applied to PFF missions with arbitrary
+  numbers of spacecraft"; Figure 6 shows the health-sharing scheme for three. One hub (the
+  detector) and three reflectors, identical hosted software, interchangeable roles; the
+  reflectors' orbits are designed for up to two maneuvering members at a time (the
+  reconfiguration of a Stellar Imager-like array moves several mirrors at once).
+spacecraft:
+  - {id: hub, title: "Hub (detector)"}
+  - {id: r1, title: "Reflector 1"}
+  - {id: r2, title: "Reflector 2"}
+  - {id: r3, title: "Reflector 3"}
+fd_period_s: 1.0            # [FM] Fault Detection Implementation: "nominal rate of 1Hz"
+references:
+  - {id: FM, title: "Development of an Autonomous Distributed Fault Management Architecture for Spacecraft Formations Involving Proximity Operations"}
+  - {id: CONOPS, title: "Concept of Operations for the VISORS Mission: a Two Satellite CubeSat Formation Flying Telescope"}
+  - {id: AFF, title: "Distributed Estimate Fusion Filter for Large Spacecraft Formations"}

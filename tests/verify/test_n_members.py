@@ -1,0 +1,210 @@
+"""Formations of N members (issue 12, items 1-2): specs, the per-pair role protocol, proofs.
+
+What is held here comes from the papers, not from the code under test:
+
+* [FM] Table 2 principle 5: "Only a currently active spacecraft can delegate its role to a
+  currently passive spacecraft ... This mechanism prevents too many spacecraft maneuvering
+  concurrently". So with at most K roles assigned by the ground, never more than K members
+  are active in autonomy (true, must come out proved) - and "fewer than K" or "this member is
+  never active" are false (the ground assigns K roles; handovers move them) and must come out
+  violated, with a counterexample.
+* [FM] Figure 6: every member keeps the latest diagnosis of each remote, so any two members
+  form a pair the L2 table can act on: a handover between two reflectors (no hub involved)
+  must be reachable.
+* [FM] "The active spacecraft must demote its role to passive before promoting the remote":
+  a passive member promoting itself on its own row (``recv_switch: self_promote``) breaks the
+  bound with three members too.
+"""
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+import yaml
+
+from visors_logic.errors import SpecError
+from visors_logic.spec.load import load_spec
+from visors_logic.verify.formation import FormationModel
+from visors_logic.verify.prove import Options, Prover, select
+
+REPO = Path(__file__).resolve().parents[2]
+HUB3 = REPO / "spec" / "hub3"
+HUB4 = REPO / "spec" / "hub4"
+VISORS = REPO / "spec" / "visors"
+CONOPS = REPO / "spec" / "visors_conops2022"
+
+
+def _copy(tmp_path: Path, source: Path, name: str = "spec") -> Path:
+    dest = tmp_path / name
+    shutil.copytree(source, dest)
+    return dest
+
+
+def _edit(path: Path, old: str, new: str) -> None:
+    text = path.read_text(encoding="utf-8")
+    assert old in text, (old, path)
+    path.write_text(text.replace(old, new, 1), encoding="utf-8")
+
+
+def _with_properties(spec: Path, entries) -> Path:
+    doc = yaml.safe_load((spec / "properties.yaml").read_text())
+    for ident, kind, text in entries:
+        doc["properties"].append({"id": ident, "text": f"deliberately {ident}", kind: text})
+    (spec / "properties.yaml").write_text(yaml.safe_dump(doc, sort_keys=False))
+    return spec
+
+
+def _line(path: Path, needle: str) -> int:
+    for i, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+        if needle in line:
+            return i
+    raise AssertionError(needle)
+
+
+# ---------------------------------------------------------------- specs
+
+def test_the_hub_specs_declare_their_members_and_bound():
+    three, four, visors = load_spec(HUB3), load_spec(HUB4), load_spec(VISORS)
+    assert [s.id for s in three.spacecraft] == ["hub", "r1", "r2"]
+    assert [s.id for s in four.spacecraft] == ["hub", "r1", "r2", "r3"]
+    assert (three.role_switch.max_active, four.role_switch.max_active) == (1, 2)
+    # spec/visors declares no max_active: one active member, as [FM] principle 5 says
+    assert visors.role_switch.max_active == 1 and len(visors.spacecraft) == 2
+    # a combination is every order of the members: 3 orders of (active, passive, passive)
+    nominal = {r.id: r for r in three.regimes}["autonomous_nominal"]
+    assert nominal.allowed_roles == {("active", "passive", "passive"), ("passive", "active", "passive"),
+                                     ("passive", "passive", "active")}
+
+
+def test_max_active_must_bound_something(tmp_path):
+    spec = _copy(tmp_path, HUB3)
+    _edit(spec / "roles.yaml", "  max_active: 1", "  max_active: 3")
+    with pytest.raises(SpecError) as exc:
+        load_spec(spec)
+    text = str(exc.value)
+    assert f"roles.yaml:{_line(spec / 'roles.yaml', 'max_active: 3')}" in text
+    assert "at most 2" in text
+
+
+def test_allowed_roles_give_one_role_per_spacecraft(tmp_path):
+    spec = _copy(tmp_path, HUB3)
+    _edit(spec / "regimes.yaml", "    allowed_roles: [[active, passive, passive]]",
+          "    allowed_roles: [[active, passive]]")
+    with pytest.raises(SpecError) as exc:
+        load_spec(spec)
+    assert "2 roles for 3 spacecraft" in str(exc.value)
+    assert f"regimes.yaml:{_line(spec / 'regimes.yaml', 'allowed_roles: [[active, passive]]')}" in str(exc.value)
+
+
+def test_the_two_member_auto_switch_is_refused_with_three_members(tmp_path):
+    spec = _copy(tmp_path, CONOPS)
+    mission = (spec / "mission.yaml").read_text()
+    last = [line for line in mission.splitlines() if line.strip().startswith("- {id: osc")][0]
+    _edit(spec / "mission.yaml", last, last + "\n  - {id: third}")
+    with pytest.raises(SpecError) as exc:
+        load_spec(spec)
+    text = str(exc.value)
+    assert "auto_switch is the two-spacecraft chief auto-switch" in text
+    # located at the auto_switch block (its mapping starts on the line after the key)
+    assert f"fault_response.yaml:{_line(spec / 'fault_response.yaml', 'auto_switch:') + 1}:" in text
+
+
+def test_member_ids_may_not_shadow_the_formation_observables(tmp_path):
+    spec = _copy(tmp_path, HUB3)
+    _edit(spec / "mission.yaml", "{id: r2,", "{id: formation,")
+    with pytest.raises(SpecError) as exc:
+        load_spec(spec)
+    assert "'formation' is reserved" in str(exc.value)
+
+
+def test_the_link_has_a_channel_per_ordered_pair():
+    m = FormationModel(load_spec(HUB4))
+    assert sorted(m.directions) == sorted((x, y) for x in range(4) for y in range(4) if x != y)
+    assert all(len(m.into(y)) == 3 for y in range(4))
+    assert m.remotes[2] == (0, 1, 3)
+
+
+# ---------------------------------------------------------------- proofs
+
+@pytest.mark.slow
+def test_hub3_proves_the_bound_and_refutes_false_properties(tmp_path):
+    spec = _with_properties(_copy(tmp_path, HUB3), [
+        # the ground's K roles exist in autonomy: "no member active" is false
+        ("false.no_active_in_autonomy", "always", "formation.autonomous > 0 implies formation.active == 0"),
+        # roles are interchangeable: the hub can be the active member
+        ("false.hub_never_active", "always", "hub.role != 'active'"),
+        # a handover between the two reflectors, the hub passive throughout
+        ("false.no_reflector_handover", "step",
+         "(r1.role == 'active' and hub.role == 'passive' and r1.autonomous and r2.autonomous"
+         " and r2.ground_command == 'none') implies next(r2.role) != 'active'"),
+    ])
+    prover = Prover(load_spec(spec), Options(assumption_checks=False, vacuity=False, bmc_depth=8))
+    results = {r.name: r for r in prover.run(select(None, prover.catalogue))}
+    for name in ("formation.at_most_max_active", "formation.never_two_maneuvering",
+                 "regimes.offnominal_roles", "modes.single_cam_per_episode"):
+        assert results[name].status == "proved", results[name]
+    for name in ("false.no_active_in_autonomy", "false.hub_never_active", "false.no_reflector_handover"):
+        assert results[name].status == "violated", results[name]
+    # the reflector handover's counterexample: r1 hands over to r2 on the r1 -> r2 direction
+    cex = results["false.no_reflector_handover"].counterexample
+    assert cex["members"] == ["hub", "r1", "r2"]
+    last = cex["steps"][-1]
+    roles = {m["id"]: m["role"] for m in last["members"]}
+    assert roles["r2"] == "active" and roles["hub"] == "passive"
+    # each step lists every direction once, named by sender and receiver
+    assert {(lk["from"], lk["to"]) for lk in cex["steps"][0]["links"]} == {
+        (a, b) for a in ("hub", "r1", "r2") for b in ("hub", "r1", "r2") if a != b}
+
+
+@pytest.mark.slow
+def test_self_promotion_breaks_the_bound_with_three_members(tmp_path):
+    spec = _copy(tmp_path, HUB3)
+    _edit(spec / "roles.yaml", "  recv_switch: on_command", "  recv_switch: self_promote")
+    prover = Prover(load_spec(spec), Options(engines=(), assumption_checks=False, vacuity=False, bmc_depth=6))
+    [result] = prover.run(select(["formation.at_most_max_active"], prover.catalogue))
+    assert result.status == "violated", result
+    final = result.counterexample["steps"][-1]["members"]
+    assert sum(m["role"] == "active" for m in final) == 2
+
+
+@pytest.mark.slow
+def test_hub4_allows_two_active_and_no_more(tmp_path):
+    spec = _with_properties(_copy(tmp_path, HUB4), [
+        ("false.one_active_in_autonomy", "always", "formation.autonomous > 0 implies formation.active <= 1"),
+    ])
+    prover = Prover(load_spec(spec), Options(assumption_checks=False, vacuity=False, bmc_depth=4))
+    results = {r.name: r for r in prover.run(select(["formation", "false"], prover.catalogue))}
+    assert results["formation.at_most_max_active"].status == "proved", results["formation.at_most_max_active"]
+    assert results["false.one_active_in_autonomy"].status == "violated"
+
+
+# ---------------------------------------------------------------- the runtime, per pair
+
+def _healthy(spec) -> dict[str, bool]:
+    return {s.id: s.polarity == "working" for s in spec.statuses}
+
+
+def test_a_handover_goes_to_the_pair_the_fr_call_was_about():
+    """[FM] Figure 13 row 11101--: the active member's maneuver planning fails while its peer's
+    works: the active sends the switch. With three members it goes to that peer only."""
+    from visors_logic.runtime.messages import RoleSwitchCommand
+    from visors_logic.runtime.state import StepInputs
+    from visors_logic.runtime.step import Runtime
+
+    spec = load_spec(HUB3)
+    rt = Runtime(spec)
+    base = rt.initial_state().evolve(bus=spec.bus.hosts_software, app_running=True, mode="science",
+                                     regime="autonomous_nominal", commissioned=True, epoch=4)
+    r1 = base.evolve(role="active")
+    statuses = _healthy(spec)
+    statuses["maneuver_planning_local"] = False  # r1's own planning fails; r2's (remote) works
+    r1_after, out = rt.step(r1, StepInputs(statuses, diagnosis_changed=True, peer="r2"), sender="r1")
+    [msg] = [m for m in out.messages if isinstance(m, RoleSwitchCommand)]
+    assert (msg.sender, msg.to, msg.epoch) == ("r1", "r2", 5)
+    assert r1_after.role == "passive"  # demoted before promoting (principle 5)
+    # the addressee accepts it; the third member ignores a handover that is not its own
+    hub_after, _ = rt.step(base, StepInputs(_healthy(spec), inbox=(msg,)), sender="hub")
+    r2_after, _ = rt.step(base, StepInputs(_healthy(spec), inbox=(msg,)), sender="r2")
+    assert (hub_after.role, hub_after.epoch) == ("passive", 4)
+    assert (r2_after.role, r2_after.epoch) == ("active", 5)
