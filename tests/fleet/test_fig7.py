@@ -11,16 +11,16 @@ architecture tells it to hold; for LF the followers' error from the leader and 0
 leader) and *centroid* = the error from the true centralised centre of Ref. 13 (the best-fit
 translation of the whole formation; the same as *own* for W_i = I). Mean delta-v per member.
 
-==========  =====================================  =====================================
-seed        switched, W_i = I: own / fuel           LF: own, centroid / fuel
-==========  =====================================  =====================================
-3           0.518 m / 78.4 mm/s  (before 0.568/83.0)  0.444, 0.346 m / 81.9 mm/s
-4           0.526 / 64.7  (0.555/65.9)                0.450, 0.364 / 62.3
-5           0.547 / 96.7  (0.559/96.6)                0.450, 0.392 / 88.3
-6           0.497 / 79.1  (0.561/93.1)                0.444, 0.424 / 75.8
-7           0.545 / 87.6                              0.456, 0.375 / 80.6
-8           0.542 / 82.1                              0.462, 0.321 / 96.0
-==========  =====================================  =====================================
+====  ==========================  =======================  ===============================
+seed  switched W_i = I: own/fuel   (before the fix)          LF: own, centroid / fuel
+====  ==========================  =======================  ===============================
+3     0.518 m / 78.4 mm/s          0.568 m / 83.0 mm/s       0.444, 0.346 m / 81.9 mm/s
+4     0.526 / 64.7                 0.555 / 65.9              0.450, 0.364 / 62.3
+5     0.547 / 96.7                 0.559 / 96.6              0.450, 0.392 / 88.3
+6     0.497 / 79.1                 0.561 / 93.1              0.444, 0.424 / 75.8
+7     0.545 / 87.6                 0.560 / 90.3              0.456, 0.375 / 80.6
+8     0.542 / 82.1                 0.570 / 85.0              0.462, 0.321 / 96.0
+====  ==========================  =======================  ===============================
 
 "before": the controller planned its maneuver as if its local centre stood still; with Eq. 17
 the centre moves with the member by q/(n + q) of its displacement (1/8 here), so it stopped
@@ -38,8 +38,9 @@ mean, which jumps by 1/8 of every other member's ~1 m maneuver, so each member's
 random-walks in steps of ~0.12 m (7 per cycle) on top of its parabola, toward the uniform
 ramp's sqrt(1/3) e_max = 0.58 m. Nor a fuel saving of switched over LF: with the minimum-time
 controller each firing costs about 2 sqrt(a e_max) = 9 mm/s whatever the bias, so fuel goes as
-the firing count, and switched / LF = 0.96, 1.04, 1.10, 1.04, 1.09, 0.86 (mean 1.01) over the
-seeds: no systematic difference, so no test pins the direction.
+the firing count, and switched / LF = 0.96, 1.04, 1.10, 1.04, 1.09, 0.86 (mean 1.01; before
+the fix 1.01, 1.06, 1.09, 1.23, 1.12, 0.89) over the seeds: no systematic difference, so no
+test pins the direction (the test bounds it at 15%).
 """
 from __future__ import annotations
 

@@ -70,7 +70,8 @@ def run_paths(paths: list[Path], json_out: bool = False, check: bool = False, ou
         ok &= passed
         c = sc.config
         print(f"{sc.name} ({c.n} spacecraft, {c.dim}D {c.dynamics}, {c.duration_s / 3600:.2f} h simulated in "
-              f"{result.wall_s:.1f} s): RMS formation error {s['rms_formation_error_m']:.3f} m, mean delta-v "
+              f"{result.wall_s:.1f} s): RMS formation error {s['rms_formation_error_m']:.3f} m (from the "
+              f"centre each member holds {s['rms_local_error_m']:.3f} m), mean delta-v "
               f"{s['mean_fuel_m_s'] * 1000:.2f} mm/s, {sum(s['firings'])} firings", file=text)
         for name, good, detail in checks:
             print(f"  {'PASS' if good else 'FAIL'}  {name}: {detail}", file=text)
