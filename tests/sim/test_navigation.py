@@ -34,3 +34,47 @@ def test_filter_tracks_the_truth_plant_and_grows_without_measurements():
     assert nav.sigma > 1.5 * before
     err = (x - plant.mean_roe(t_end))[[0, 2, 3, 4, 5]] * A
     assert np.all(np.abs(err) <= 3 * np.sqrt(np.diag(nav.P))[[0, 2, 3, 4, 5]] * A + 0.05)
+
+
+def _pair(plant, seeds=(4, 5)):
+    return [G.Navigation(G.NavConfig(), A, np.random.default_rng(s), plant.mean_roe(0.0), plant.model_at(0.0))
+            for s in seeds]
+
+
+def test_filters_updated_together_equal_filters_updated_one_by_one():
+    # gnc.measure stacks the members' filters into one numpy call per step; each matrix must see
+    # the operations of Navigation.update in the same order: the same bits, through shared and
+    # separate time updates (one filter predicted in between), a burn and a one-filter slot
+    from visors_logic.sim.plant import RoePlant
+    plant = RoePlant(CHIEF, G.science_roe(A), (0.0088, 0.0099))
+    together, alone = _pair(plant), _pair(plant)
+    for t in np.arange(60.0, 3 * 3600.0 + 1, 60.0):
+        t = float(t)
+        if t % 1800.0 == 600.0:  # a GNC query of the first filter only: the epochs part
+            together[0].estimate(t - 25.0)
+            alone[0].estimate(t - 25.0)
+        if t == 4800.0:
+            for navs in (together, alone):
+                for n in navs:
+                    n.impulse(t - 7.0, np.array([0.0, 1e-3, 2e-4]), 1.0, np.array([1e-4, 1e-4, 1e-4]))
+        due = together if t % 600.0 else together[1:]  # some slots: the second filter alone
+        G.measure(due, t, plant.mean_roe(t), plant.model_at(t))
+        for n in (alone if t % 600.0 else alone[1:]):
+            n.update(t, plant.mean_roe(t), plant.model_at(t))
+        for a, b in zip(together, alone):
+            assert np.array_equal(a.x, b.x) and np.array_equal(a.P, b.P)
+            assert a.t == b.t and a.t_meas == b.t_meas and a.updates == b.updates
+    assert together[0].sigma == alone[0].sigma and together[0].sigmas([together[0].P]) == [alone[0].sigma]
+
+
+def test_the_sigma_bound_decides_as_the_eigenvalue_does():
+    from visors_logic.sim.plant import RoePlant
+    plant = RoePlant(CHIEF, G.science_roe(A), (0.0088, 0.0099))
+    nav = _pair(plant)[0]
+    for t in np.arange(60.0, 7200.0, 60.0):
+        nav.update(float(t), plant.mean_roe(float(t)), plant.model_at(float(t)))
+        for f in (0.5, 0.9, 0.99, 1.0, 1.01, 1.1, 2.0):
+            limit = f * G.Navigation.sigma.fget(nav)  # the eigenvalue, computed aside
+            fresh = G.Navigation(G.NavConfig(), A, np.random.default_rng(0))
+            fresh.P = nav.P.copy()  # (no cached sigma)
+            assert fresh.sigma_exceeds(limit) == (fresh.sigma > limit)

@@ -395,9 +395,12 @@ class Simulation:
             # 5. navigation, GNC-046, GNC events (cheap checks every tick, work when due)
             if t >= next_nav:
                 next_nav = t + 10.0
+                # the measurements first, all members' together (gnc.measure; a member's GNC-046
+                # and GNC events read only its own filter)
+                due = [ms.nav for ms in order if ms.nav.measurement_due(t, self._nav_degraded(ms, t))]
+                if due:
+                    G.measure(due, t, plant.mean_roe(t), plant.model_at(t))
                 for ms in order:
-                    if ms.nav.measurement_due(t, self._nav_degraded(ms, t)):
-                        ms.nav.update(t, plant.mean_roe(t), plant.model_at(t))
                     if ms.agent.state.app_running:
                         if ms.risk.due_for(t, ms.nav):
                             self._evaluate_risk(ms, t)

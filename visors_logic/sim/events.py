@@ -37,6 +37,7 @@ import math
 from dataclasses import replace
 
 from ..runtime.messages import StateOfHealth
+from . import gnc as G
 
 NAV_SLOT_S = 10.0
 
@@ -319,12 +320,12 @@ class EventStepper:
         from .engine import NAV_LINK_TIMEOUT_S
         sim = self.sim
         members = list(sim.members.values())
-        did = moved = False
-        for ms in members:
-            degraded = "nav_diverged" in ms.faults or s - last_rx[ms.id] > NAV_LINK_TIMEOUT_S
-            if ms.nav.measurement_due(float(s), degraded):
-                ms.nav.update(float(s), sim.plant.mean_roe(float(s)), sim.plant.model_at(float(s)))
-                did = True
+        moved = False
+        due = [ms.nav for ms in members if ms.nav.measurement_due(
+            float(s), "nav_diverged" in ms.faults or s - last_rx[ms.id] > NAV_LINK_TIMEOUT_S)]
+        if due:
+            G.measure(due, float(s), sim.plant.mean_roe(float(s)), sim.plant.model_at(float(s)))
+        did = bool(due)
         if any(ms.agent.state.app_running and ms.risk.due_for(float(s), ms.nav) for ms in members):
             if did:
                 changes.append((float(s), *(tok() for tok in sim._sigma_tokens)))

@@ -175,14 +175,7 @@ class Navigation:
             self._propagate(t - self.t)  # (the model is re-anchored below: no need to re-epoch it)
         self.model = model  # re-anchor the chief from the member's own absolute GNSS
         self.t = t
-        key = (self.c.meas_sigma_m, self.c.meas_sigma_m_s)
-        memo = Navigation._meas_memo  # (the members measure at one t on one model: map and R once)
-        if memo is not None and memo[0] is model and memo[1] == key:
-            m_inv, r = memo[2], memo[3]
-        else:
-            m_inv = rtn_to_roe_matrix(model.chief.a_m, model.chief.u_rad)
-            r = m_inv @ self._r_rtn @ m_inv.T
-            Navigation._meas_memo = (model, key, m_inv, r)
+        m_inv, r = self._measurement_map(model)
         z = np.asarray(true_mean_roe, float) + m_inv @ (self._r_sd * self.rng.standard_normal(6))
         s_mat = self.P + r
         k = np.linalg.solve(s_mat, self.P).T  # P S^-1 (both symmetric)
@@ -191,6 +184,18 @@ class Navigation:
         self.P = ik @ self.P @ ik.T + k @ r @ k.T
         self.t_meas = t
         self.updates += 1
+
+    def _measurement_map(self, model: RelativeOrbitModel) -> tuple[np.ndarray, np.ndarray]:
+        """The ROE <- RTN map M at the model's epoch and the measurement covariance M R M^T (the
+        members measure at one t on one model: computed once for all)."""
+        key = (self.c.meas_sigma_m, self.c.meas_sigma_m_s)
+        memo = Navigation._meas_memo
+        if memo is not None and memo[0] is model and memo[1] == key:
+            return memo[2], memo[3]
+        m_inv = rtn_to_roe_matrix(model.chief.a_m, model.chief.u_rad)
+        r = m_inv @ self._r_rtn @ m_inv.T
+        Navigation._meas_memo = (model, key, m_inv, r)
+        return m_inv, r
 
     def impulse(self, t: float, dv_rtn: np.ndarray, sign: float, exec_sigma_m_s: np.ndarray) -> None:
         """A known manoeuvre (own, or the remote's announced over the ISL) at t."""
@@ -273,6 +278,53 @@ class Navigation:
         return self._q_rn
 
 
+def measure(navs: list, t: float, true_mean_roe: np.ndarray, model: RelativeOrbitModel) -> None:
+    """``nav.update(t, true_mean_roe, model)`` for each filter of ``navs`` (the members due at one
+    navigation slot), the built-in filters of one configuration together: every step of the
+    update is one numpy call on their stacked states instead of one per filter (numpy on 6x6
+    matrices is all call overhead), with the same operations in the same order on each matrix,
+    so the results are those of the one-by-one updates, bit for bit (tests/sim/test_navigation.py).
+    Each filter draws its measurement noise from its own random stream, in the same order."""
+    if len(navs) < 2:
+        for n in navs:
+            n.update(t, true_mean_roe, model)
+        return
+    first: Navigation = navs[0]
+    if any(type(n) is not Navigation or (n.c is not first.c and n.c != first.c) or n.a != first.a for n in navs):
+        for n in navs:
+            n.update(t, true_mean_roe, model)
+        return
+    # time update: together when the filters share their model and epoch (the usual case: both
+    # measured at the last slot), else one by one
+    moving = [n for n in navs if n.model is not None and t > n.t]
+    m0, t0 = navs[0].model, navs[0].t
+    if len(moving) == len(navs) and all(n.model is m0 and n.t == t0 for n in navs):
+        assert m0 is not None
+        dt = t - t0
+        phi = m0.stm1(dt)
+        xs = (phi @ np.array([n.x for n in navs])[..., None])[..., 0]
+        if m0.da_rate_per_s != 0.0:
+            xs = xs + m0.da_rate_per_s * m0.drag_response1(dt)
+        qdt = first._qdt
+        if qdt[0] != dt:
+            qdt = first._qdt = (dt, first.Q * dt)
+        ps = phi @ np.array([n.P for n in navs]) @ phi.T + qdt[1]
+    else:
+        for n in moving:
+            n._propagate(t - n.t)
+        xs, ps = np.array([n.x for n in navs]), np.array([n.P for n in navs])
+    m_inv, r = first._measurement_map(model)
+    noise = np.array([n._r_sd * n.rng.standard_normal(6) for n in navs])
+    zs = np.asarray(true_mean_roe, float) + (m_inv @ noise[..., None])[..., 0]
+    k = np.linalg.solve(ps + r, ps).transpose(0, 2, 1)  # P S^-1 (both symmetric)
+    xs = xs + (k @ (zs - xs)[..., None])[..., 0]
+    ik = _EYE6 - k
+    ps = ik @ ps @ ik.transpose(0, 2, 1) + k @ r @ k.transpose(0, 2, 1)
+    for i, n in enumerate(navs):
+        n.model, n.t, n.x, n.P, n.t_meas = model, t, xs[i], ps[i], t
+        n.updates += 1
+
+
 # ------------------------------------------------------------------ GNC-046
 
 @dataclass
@@ -292,11 +344,12 @@ def time_to_risk(model: RelativeOrbitModel, roe: np.ndarray, cov: np.ndarray, gr
     sigma: the propagated covariance, grown by the process noise over the look-ahead
     (sqrt(sigma^2 + q_rn tau): no measurement is assumed in the future) plus an optional linear
     growth. Most evaluations are settled without the grid: when safety.rn_margin_clear proves the
-    margin above the threshold at every grid time (from the separation at every 10th grid time,
+    margin above the threshold at every grid time (from the separation at every 20th, or 10th, grid time,
     a Lipschitz bound between them and a bound of sigma over the horizon) the answer is None, as
     the grid's would be; otherwise the grid is evaluated as before."""
     tau = np.arange(0.0, c.horizon_s + c.grid_s, c.grid_s)
-    if rn_margin_clear(model, roe, cov, tau, c.threshold_m, c.n_sigma, q_rn_m2_s, growth_m_per_s):
+    if any(rn_margin_clear(model, roe, cov, tau, c.threshold_m, c.n_sigma, q_rn_m2_s, growth_m_per_s, stride)
+           for stride in (20, 10)):
         return None  # a lower bound of the margin clears the threshold on the whole grid
     sep, sigma = rn_margin(model, roe, cov, tau)
     if q_rn_m2_s:
