@@ -134,9 +134,10 @@ def test_hub3_proves_the_bound_and_refutes_false_properties(tmp_path):
         ("false.no_active_in_autonomy", "always", "formation.autonomous > 0 implies formation.active == 0"),
         # roles are interchangeable: the hub can be the active member
         ("false.hub_never_active", "always", "hub.role != 'active'"),
-        # a handover between the two reflectors, the hub passive throughout
+        # a handover between the two reflectors: nothing from the hub in flight to r2, so a
+        # promotion of r2 in autonomy can only be r1's handover
         ("false.no_reflector_handover", "step",
-         "(r1.role == 'active' and hub.role == 'passive' and r1.autonomous and r2.autonomous"
+         "(r2.role == 'passive' and r2.autonomous and link.hub_to_r2.in_flight == 0"
          " and r2.ground_command == 'none') implies next(r2.role) != 'active'"),
     ])
     prover = Prover(load_spec(spec), Options(assumption_checks=False, vacuity=False, bmc_depth=8))
@@ -146,12 +147,13 @@ def test_hub3_proves_the_bound_and_refutes_false_properties(tmp_path):
         assert results[name].status == "proved", results[name]
     for name in ("false.no_active_in_autonomy", "false.hub_never_active", "false.no_reflector_handover"):
         assert results[name].status == "violated", results[name]
-    # the reflector handover's counterexample: r1 hands over to r2 on the r1 -> r2 direction
+    # the reflector handover's counterexample: r2 takes r1's handover on the r1 -> r2 direction
     cex = results["false.no_reflector_handover"].counterexample
     assert cex["members"] == ["hub", "r1", "r2"]
-    last = cex["steps"][-1]
-    roles = {m["id"]: m["role"] for m in last["members"]}
-    assert roles["r2"] == "active" and roles["hub"] == "passive"
+    k = cex["failing_step"]
+    assert {m["id"]: m["role"] for m in cex["steps"][k + 1]["members"]}["r2"] == "active"
+    [r2_in] = [e for e in cex["steps"][k]["inputs"] if e["id"] == "r2"]
+    assert {d["from"] for d in r2_in["delivered"]} == {"r1"}
     # each step lists every direction once, named by sender and receiver
     assert {(lk["from"], lk["to"]) for lk in cex["steps"][0]["links"]} == {
         (a, b) for a in ("hub", "r1", "r2") for b in ("hub", "r1", "r2") if a != b}
@@ -208,3 +210,26 @@ def test_a_handover_goes_to_the_pair_the_fr_call_was_about():
     r2_after, _ = rt.step(base, StepInputs(_healthy(spec), inbox=(msg,)), sender="r2")
     assert (hub_after.role, hub_after.epoch) == ("passive", 4)
     assert (r2_after.role, r2_after.epoch) == ("active", 5)
+
+
+# ---------------------------------------------------------------- symmetry reduction
+
+def _kept(spec_dir: Path, symmetry: bool) -> set[str]:
+    from visors_logic.verify import engine
+
+    old = engine.SYMMETRY
+    engine.SYMMETRY = symmetry
+    try:
+        prover = Prover(load_spec(spec_dir), Options(assumption_checks=False, vacuity=False))
+        return set(prover.houdini(prover.model.assumption_ids).kept)
+    finally:
+        engine.SYMMETRY = old
+
+
+@pytest.mark.parametrize("spec_dir", [VISORS, CONOPS, pytest.param(HUB3, marks=pytest.mark.slow)],
+                         ids=lambda p: p.name)
+def test_symmetry_reduction_keeps_the_same_lemmas(spec_dir):
+    """Houdini over orbits of identical members keeps what plain Houdini keeps (it may keep
+    more - its candidate set is closed under the permutations - but on these specs it is the
+    same set), with fewer queries."""
+    assert _kept(spec_dir, True) == _kept(spec_dir, False)

@@ -130,6 +130,7 @@ class RestrictedModel(FormationModel):
     (named ``abstraction``): every engine of :mod:`.prove` then decides the restricted system."""
 
     RESTRICTION = "abstraction"
+    symmetric = False  # the restriction is not checked to treat the members alike
 
     def __init__(self, spec: ir.Spec, abstraction: Abstraction = Abstraction(),
                  assumptions: tuple[str, ...] | None = None):

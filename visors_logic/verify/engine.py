@@ -88,6 +88,10 @@ class HoudiniResult:
     dropped: dict[str, str]
     seconds: float
     queries: int = 0
+    # Under symmetry reduction: the kept candidates' images under permutations of the members
+    # that are not candidates themselves (label -> predicate); they are invariants too, and
+    # part of the inductive conjunction (a step check from the kept lemmas should assume them).
+    images: dict[str, StatePred] = field(default_factory=dict)
 
 
 def _solver(timeout_ms: int | None) -> z3.Solver:
@@ -153,61 +157,120 @@ def bmc(model: FormationModel, bad: Callable[[Unrolling, int], Any], depth: int,
     return bmc_search(model, bad, depth, assumptions, timeout_ms, start, progress).trace
 
 
+# Reduce Houdini by the symmetry of identical members (benchmarks/bench_prove_members.py turns
+# it off to measure the gain in the same run; tests hold both to the same verdicts).
+SYMMETRY = True
+
+
+def permuted(model: FormationModel, f: Frame, perm: tuple[int, ...]) -> Frame:
+    """``f`` with member ``x``'s state at position ``perm[x]``, and each direction (x, y)'s
+    channel at (perm[x], perm[y])."""
+    members: list[Any] = [None] * len(f.members)
+    for x, m in enumerate(f.members):
+        members[perm[x]] = m
+    index = {d: c for c, d in enumerate(model.directions)}
+    channels: list[Any] = [None] * len(f.channels)
+    for c, (x, y) in enumerate(model.directions):
+        channels[index[(perm[x], perm[y])]] = f.channels[c]
+    return Frame(members, channels)
+
+
+def _orbits(model: FormationModel, candidates: dict[str, StatePred]) -> dict[str, list[tuple[str, StatePred]]]:
+    """Candidates grouped into orbits of the members' symmetric group: a per-member or
+    per-direction template's instances form one orbit; a ``formation.*`` lemma is its own; any
+    other candidate (a property) is completed by its images, the predicate on permuted frames.
+    Sound because the formation is symmetric: N copies of one member definition, one channel
+    per ordered pair with the same link constraints, an initial state and assumptions that
+    treat every member alike (the peer a step is about is an input, any remote)."""
+    import itertools
+
+    from . import lemmas
+
+    groups: dict[str, list[tuple[str, StatePred]]] = {}
+    perms = [p for p in itertools.permutations(range(model.n)) if p != tuple(range(model.n))]
+    for name, pred in candidates.items():
+        key = lemmas.orbit_key(name)
+        if key is not None:
+            groups.setdefault(key, []).append((name, pred))
+        elif name.startswith(lemmas.SYMMETRIC):
+            groups[name] = [(name, pred)]
+        else:
+            groups[name] = [(name, pred)] + [
+                (f"{name}@{''.join(map(str, p))}", lambda M, f, pred=pred, p=p: pred(M, permuted(M, f, p)))
+                for p in perms]
+    return groups
+
+
 def houdini(model: FormationModel, candidates: dict[str, StatePred],
             assumptions: tuple[str, ...] | None = None, timeout_ms: int | None = 60000) -> HoudiniResult:
-    """The largest inductive subset of ``candidates`` (names kept, and why the others fell)."""
+    """The largest inductive subset of ``candidates`` (names kept, and why the others fell).
+
+    On a model whose members are interchangeable (``model.symmetric``) the candidates are
+    closed under the permutations of the members and checked one representative per orbit:
+    under a premise that is itself closed under the permutations, a candidate is preserved by
+    every step exactly when each of its images is. An orbit is kept or dropped whole."""
     t0 = time.perf_counter()
+    if SYMMETRY and getattr(model, "symmetric", False):
+        groups = _orbits(model, candidates)
+    else:
+        groups = {name: [(name, pred)] for name, pred in candidates.items()}
     u = Unrolling(model)
     f, g = u.frame(0), u.frame(1)
     trans, _ = u.step(0)
-    preds_f = {n: p(model, f) for n, p in candidates.items()}
-    preds_g = {n: p(model, g) for n, p in candidates.items()}
-    kept = dict(preds_f)
+    preds_f = {k: [p(model, f) for _, p in members] for k, members in groups.items()}
+    preds_g = {k: [p(model, g) for _, p in members] for k, members in groups.items()}
+    kept = set(groups)
     dropped: dict[str, str] = {}
+
+    def drop(key: str, why: str) -> None:
+        kept.discard(key)
+        for name, _ in groups[key]:
+            if name in candidates:
+                dropped[name] = why
+
     queries = 0
     init = _solver(timeout_ms)
     init.add(model.init(f))
-    for name in list(kept):
+    for key in list(kept):
         queries += 1
         init.push()
-        init.add(z3.Not(preds_f[name]))
+        init.add(z3.Not(preds_f[key][0]))
         if init.check() != z3.unsat:
-            dropped[name] = "does not hold initially"
-            del kept[name]
+            drop(key, "does not hold initially")
         init.pop()
     step = _solver(timeout_ms)
     step.add(trans)
     step.add(*model.assumptions(f, assumptions).values())
-    # Each pass checks every kept candidate under the conjunction kept at the start of the
-    # pass. A candidate that fails there fails under any weaker conjunction too, so it is
-    # dropped at once - and so is every other candidate the same counterexample step falsifies
-    # (read off its model, no query). Passes repeat until one drops nothing: what is left is
-    # inductive relative to itself, the same largest inductive subset as one drop per pass.
+    # Each pass checks every kept orbit under the conjunction kept at the start of the pass. A
+    # candidate that fails there fails under any weaker conjunction too, so it is dropped at
+    # once - and so is every other candidate the same counterexample step falsifies (read off
+    # its model, no query). Passes repeat until one drops nothing: what is left is inductive
+    # relative to itself, the same largest inductive subset as one drop per pass.
     changed = True
     while changed:
         changed = False
         step.push()
-        step.add(*kept.values())
-        for name in list(kept):
-            if name not in kept:
+        step.add(*[t for key in kept for t in preds_f[key]])
+        for key in list(kept):
+            if key not in kept:
                 continue
             queries += 1
             step.push()
-            step.add(z3.Not(preds_g[name]))
+            step.add(z3.Not(preds_g[key][0]))
             r = step.check()
             if r == z3.sat:
                 m = step.model()
                 for other in list(kept):
-                    if other != name and z3.is_false(m.eval(preds_g[other], model_completion=True)):
-                        dropped[other] = "not inductive"
-                        del kept[other]
+                    if other != key and any(z3.is_false(m.eval(t, model_completion=True)) for t in preds_g[other]):
+                        drop(other, "not inductive")
             step.pop()
             if r != z3.unsat:
-                dropped[name] = "not inductive" if r == z3.sat else f"solver: {r}"
-                del kept[name]
+                drop(key, "not inductive" if r == z3.sat else f"solver: {r}")
                 changed = True
         step.pop()
-    return HoudiniResult(list(kept), dropped, time.perf_counter() - t0, queries)
+    names = [n for n in candidates if n not in dropped]
+    images = {label: pred for key in kept for label, pred in groups[key] if label not in candidates}
+    return HoudiniResult(names, dropped, time.perf_counter() - t0, queries, images)
 
 
 def check_step(model: FormationModel, invariants: dict[str, StatePred], prop: TransPred,

@@ -66,6 +66,10 @@ class Frame:
 class FormationModel:
     """Symbolic formation of the members of ``spec`` with channels of ``bound`` slots."""
 
+    # The members are interchangeable: identical step, a channel per ordered pair with the same
+    # constraints, initial state and assumptions alike for each (engine.houdini reduces by it).
+    symmetric = True
+
     def __init__(self, spec: ir.Spec, bound: int | None = None, assumptions: tuple[str, ...] | None = None):
         self.spec = spec
         self.n = len(spec.spacecraft)

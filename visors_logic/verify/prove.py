@@ -194,7 +194,7 @@ class Prover:
     def proved_lemmas(self, assumptions: tuple[str, ...]) -> dict:
         h = self.houdini(assumptions)
         cands = {**self.candidates, **self.property_candidates}
-        return {n: cands[n] for n in h.kept}
+        return {**{n: cands[n] for n in h.kept}, **h.images}
 
     def _step_solver(self, assumptions: tuple[str, ...], kept: dict) -> engine.StepSolver:
         """One incremental solver per assumption set for every one-step check (the transition,
