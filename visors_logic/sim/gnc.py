@@ -138,6 +138,8 @@ class Navigation:
         self.updates = 0
         self._sigma_of: np.ndarray | None = None
         self._sigma = 0.0
+        self._bound_of: np.ndarray | None = None  # the covariance whose squared Frobenius norm of
+        self._bound = 0.0                         # the RN block (sigma_exceeds) is _bound
         r = np.array([config.meas_sigma_m] * 3 + [config.meas_sigma_m_s] * 3) ** 2
         self._r_rtn = np.diag(r)
         self._r_sd = np.sqrt(r)
@@ -234,8 +236,10 @@ class Navigation:
         at most its Frobenius norm, which decides when it is below the limit (GNC-046's
         re-evaluation test, where sigma is typically < 0.9 of the limit)."""
         if self._sigma_of is not self.P:
-            f = self.P[_IX5].ravel()
-            upper = math.sqrt(2.0 * math.sqrt(max(float(f @ f), 0.0))) * self.a
+            if self._bound_of is not self.P:
+                f = self.P[_IX5].ravel()
+                self._bound, self._bound_of = float(f @ f), self.P
+            upper = math.sqrt(2.0 * math.sqrt(max(self._bound, 0.0))) * self.a
             if upper * (1.0 + 1e-9) <= limit:
                 return False
         return self.sigma > limit
@@ -320,8 +324,12 @@ def measure(navs: list, t: float, true_mean_roe: np.ndarray, model: RelativeOrbi
     xs = xs + (k @ (zs - xs)[..., None])[..., 0]
     ik = _EYE6 - k
     ps = ik @ ps @ ik.transpose(0, 2, 1) + k @ r @ k.transpose(0, 2, 1)
+    rn = ps[:, _RN5][:, :, _RN5].reshape(len(navs), 25)
+    bound = np.einsum("ij,ij->i", rn, rn)  # sigma_exceeds' squared Frobenius norms, for all
     for i, n in enumerate(navs):
-        n.model, n.t, n.x, n.P, n.t_meas = model, t, xs[i], ps[i], t
+        n.model, n.t, n.x, n.t_meas = model, t, xs[i], t
+        n.P = n._bound_of = ps[i]
+        n._bound = float(bound[i])
         n.updates += 1
 
 
