@@ -44,6 +44,32 @@ BOUND = {2: "formation.never_both_active", 3: "formation.at_most_max_active", 4:
 RESULTS = REPO / "benchmarks" / "results" / "prove_members.json"
 
 
+def synthesized(n: int, where: Path) -> Path:
+    """spec/hub3 with ``n`` members (a hub and n-1 reflectors), max_active 1, and its formation
+    properties only: for N beyond the shipped specs (``--members 5``)."""
+    import shutil
+
+    import yaml
+
+    dest = where / f"hub{n}"
+    shutil.copytree(SPECS[3], dest)
+    mission = yaml.safe_load((dest / "mission.yaml").read_text())
+    mission["name"] = f"hub{n}"
+    mission["spacecraft"] = [{"id": "hub"}] + [{"id": f"r{i}"} for i in range(1, n)]
+    (dest / "mission.yaml").write_text(yaml.safe_dump(mission, sort_keys=False))
+    regimes = yaml.safe_load((dest / "regimes.yaml").read_text())
+    for r in regimes["regimes"]:
+        r["allowed_roles"] = [["active"] * k + ["passive"] * (n - k) for k in range(n + 1)
+                              if r["id"] == "ground_controlled" or k <= 1]
+        if r["id"] == "autonomous_nominal":
+            r["allowed_roles"] = [["active"] + ["passive"] * (n - 1)]
+    (dest / "regimes.yaml").write_text(yaml.safe_dump(regimes, sort_keys=False))
+    props = yaml.safe_load((dest / "properties.yaml").read_text())
+    props["properties"] = [p for p in props["properties"] if p["id"].startswith("formation.")]
+    (dest / "properties.yaml").write_text(yaml.safe_dump(props, sort_keys=False))
+    return dest
+
+
 def _timed(fn):
     w, c = time.perf_counter(), time.process_time()
     out = fn()
@@ -51,6 +77,11 @@ def _timed(fn):
 
 
 def measure(n: int, symmetry: bool) -> dict:
+    if n not in SPECS:
+        import tempfile
+
+        SPECS[n] = synthesized(n, Path(tempfile.mkdtemp()))
+        BOUND[n] = "formation.at_most_max_active"
     spec = load_spec(SPECS[n])
     engine.SYMMETRY = symmetry
     model = FormationModel(spec)
@@ -61,7 +92,8 @@ def measure(n: int, symmetry: bool) -> dict:
         select([BOUND[n]], prover.catalogue)))
     core, cw, cc = _timed(lambda: Prover(spec, Options(assumption_checks=False, vacuity=False)).run(
         select(None, prover.catalogue)))
-    return {"spec": str(SPECS[n].relative_to(REPO)), "members": n, "max_active": spec.role_switch.max_active,
+    name = str(SPECS[n].relative_to(REPO)) if SPECS[n].is_relative_to(REPO) else f"spec/hub3 with {n} members"
+    return {"spec": name, "members": n, "max_active": spec.role_switch.max_active,
             "channels": len(model.directions), "slots": len(model.directions) * model.bound,
             "houdini": {"wall_s": round(hw, 2), "cpu_s": round(hc, 2), "candidates": len(cands),
                         "kept": len(h.kept), "queries": h.queries},

@@ -90,14 +90,16 @@ def table(cex: dict) -> str:
     head = ("step", "member", "bus", "app", "mode", "role", "regime", "epoch", "in flight",
             "inputs")
     rows = [head]
+    many = len(cex["members"]) > 2  # in flight is then named by receiver ("e2>r2")
     for st in cex["steps"]:
         inputs = {e["id"]: e for e in st.get("inputs", [])}
-        for m, link in zip(st["members"], st["links"]):
+        for m in st["members"]:
             inp = inputs.get(m["id"])
+            flight = ",".join(("flag" if s["kind"] == "flag" else "") + f"e{s['epoch']}"
+                              + (f">{link['to']}" if many else "")
+                              for link in st["links"] if link["from"] == m["id"] for s in link["in_flight"])
             rows.append((str(st["step"]), m["id"], m["bus"], "up" if m["app_running"] else "down",
-                         m["mode"], m["role"], m["regime"], str(m["epoch"]),
-                         ",".join(("flag" if s["kind"] == "flag" else "") + f"e{s['epoch']}"
-                                  for s in link["in_flight"]) or "-",
+                         m["mode"], m["role"], m["regime"], str(m["epoch"]), flight or "-",
                          _inputs_text(inp, cex.get("app_status", "")) if inp else ""))
     widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows]
@@ -125,7 +127,10 @@ def _inputs_text(inp: dict, app_status: str = "") -> str:
         # An unreported diagnosis does not reach FR; only the assert handler reads it.
         parts.append(f"FSW assert ({app_status}=0)")
     if inp["delivered"]:
-        parts.append("rx slot " + ",".join(map(str, inp["delivered"])))
+        parts.append("rx " + ",".join(f"{d['from']} slot {d['slot']}" if isinstance(d, dict) else f"slot {d}"
+                                     for d in inp["delivered"]))
+    if inp.get("peer") and inp["diagnosis_changed"]:
+        parts.append(f"peer {inp['peer']}")  # the remote the FR call is about (more than two)
     return "; ".join(parts)
 
 
