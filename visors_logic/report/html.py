@@ -110,23 +110,14 @@ def _l2(spec: ir.Spec) -> str:
 
 
 def _cex_table(cex: dict) -> str:
-    from ..verify.trace import _inputs_text  # the same wording as the text report's table
+    from ..verify.trace import TABLE_HEAD, table_rows  # the same cells as the text report's table
 
     failing = cex.get("failing_step")
     rows = []
-    for st in cex["steps"]:
-        inputs = {e["id"]: e for e in st.get("inputs", [])}
-        links = st.get("links") or [{"in_flight": []}] * len(st["members"])
-        for m, link in zip(st["members"], links):
-            inp = inputs.get(m["id"])
-            flight = ",".join(("flag" if s.get("kind") == "flag" else "") + f"e{s.get('epoch')}"
-                              for s in link.get("in_flight", [])) or "-"
-            cells = [st["step"], m["id"], m["bus"], "up" if m["app_running"] else "down", m["mode"], m["role"],
-                     m["regime"], m["epoch"], flight, _inputs_text(inp) if inp else ""]
-            cls = ' class="fail"' if st["step"] == failing else ""
-            rows.append([_Raw(f"<td{cls}>{escape(str(c))}</td>") for c in cells])
-    head = ["step", "member", "bus", "app", "mode", "role", "regime", "epoch", "in flight", "inputs"]
-    return _table(head, rows, "cex") + f"<p>property fails at step {escape(str(failing))}</p>"
+    for cells in table_rows(cex):
+        cls = ' class="fail"' if cells[0] == str(failing) else ""
+        rows.append([_Raw(f"<td{cls}>{escape(str(c))}</td>") for c in cells])
+    return _table(list(TABLE_HEAD), rows, "cex") + f"<p>property fails at step {escape(str(failing))}</p>"
 
 
 def _properties(spec: ir.Spec, results: Sequence[Any], warnings: Sequence[str]) -> str:

@@ -175,6 +175,13 @@ def permuted(model: FormationModel, f: Frame, perm: tuple[int, ...]) -> Frame:
     return Frame(members, channels)
 
 
+def _image(pred: StatePred, perm: tuple[int, ...]) -> StatePred:
+    """``pred`` read on the frame permuted by ``perm``: its image under that permutation."""
+    def image(M: FormationModel, f: Frame) -> Any:
+        return pred(M, permuted(M, f, perm))
+    return image
+
+
 def _orbits(model: FormationModel, candidates: dict[str, StatePred]) -> dict[str, list[tuple[str, StatePred]]]:
     """Candidates grouped into orbits of the members' symmetric group: a per-member or
     per-direction template's instances form one orbit; a ``formation.*`` lemma is its own; any
@@ -195,9 +202,7 @@ def _orbits(model: FormationModel, candidates: dict[str, StatePred]) -> dict[str
         elif name.startswith(lemmas.SYMMETRIC):
             groups[name] = [(name, pred)]
         else:
-            groups[name] = [(name, pred)] + [
-                (f"{name}@{''.join(map(str, p))}", lambda M, f, pred=pred, p=p: pred(M, permuted(M, f, p)))
-                for p in perms]
+            groups[name] = [(name, pred)] + [(f"{name}@{''.join(map(str, p))}", _image(pred, p)) for p in perms]
     return groups
 
 

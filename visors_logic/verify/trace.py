@@ -85,30 +85,40 @@ def _none(v):
     return None if v == NONE else v
 
 
-def table(cex: dict) -> str:
-    """The counterexample as an aligned text table, one line per member per step."""
-    head = ("step", "member", "bus", "app", "mode", "role", "regime", "epoch", "in flight",
-            "inputs")
-    rows = [head]
-    many = len(cex["members"]) > 2  # in flight is then named by receiver ("e2>r2")
+TABLE_HEAD = ("step", "member", "bus", "app", "mode", "role", "regime", "epoch", "in flight", "inputs")
+
+
+def table_rows(cex: dict) -> list[tuple[str, ...]]:
+    """One row of :data:`TABLE_HEAD` cells per member per step (the text table and the HTML
+    report's). With more than two members a message in flight is named by its receiver."""
+    many = len(cex["members"]) > 2
+    rows: list[tuple[str, ...]] = []
     for st in cex["steps"]:
         inputs = {e["id"]: e for e in st.get("inputs", [])}
         for m in st["members"]:
             inp = inputs.get(m["id"])
-            flight = ",".join(("flag" if s["kind"] == "flag" else "") + f"e{s['epoch']}"
+            flight = ",".join(("flag" if s.get("kind") == "flag" else "") + f"e{s.get('epoch')}"
                               + (f">{link['to']}" if many else "")
-                              for link in st["links"] if link["from"] == m["id"] for s in link["in_flight"])
+                              for link in st.get("links", []) if link.get("from") == m["id"]
+                              for s in link.get("in_flight", []))
             rows.append((str(st["step"]), m["id"], m["bus"], "up" if m["app_running"] else "down",
                          m["mode"], m["role"], m["regime"], str(m["epoch"]), flight or "-",
-                         _inputs_text(inp, cex.get("app_status", "")) if inp else ""))
-    widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
+                         inputs_text(inp, cex.get("app_status", "")) if inp else ""))
+    return rows
+
+
+def table(cex: dict) -> str:
+    """The counterexample as an aligned text table, one line per member per step."""
+    rows = [TABLE_HEAD, *table_rows(cex)]
+    widths = [max(len(r[i]) for r in rows) for i in range(len(TABLE_HEAD))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows]
     lines.insert(1, "  ".join("-" * w for w in widths))
     lines.append(f"property fails at step {cex['failing_step']}")
     return "\n".join(lines)
 
 
-def _inputs_text(inp: dict, app_status: str = "") -> str:
+def inputs_text(inp: dict, app_status: str = "") -> str:
+    """A member's inputs of one step in words (ground command, events, FD, deliveries)."""
     parts = []
     if inp["ground"]:
         g = inp["ground"].replace("__", ":")
