@@ -233,3 +233,27 @@ def test_symmetry_reduction_keeps_the_same_lemmas(spec_dir):
     more - its candidate set is closed under the permutations - but on these specs it is the
     same set), with fewer queries."""
     assert _kept(spec_dir, True) == _kept(spec_dir, False)
+
+
+@pytest.mark.parametrize("symmetry", [True, False])
+def test_an_asymmetric_property_is_proved_or_refuted_alike(tmp_path, symmetry):
+    """A property about one member is not its own image: the reduction adds its images (the
+    same property of the other member) to the premise, and the verdicts do not change."""
+    from visors_logic.verify import engine
+
+    spec = _with_properties(_copy(tmp_path, VISORS), [
+        ("asym.dsc_single_cam", "always", "dsc.cams <= 1"),         # true: one CAM per episode
+        ("asym.dsc_never_active", "always", "dsc.role != 'active'"),  # false: the ground sets roles
+    ])
+    old = engine.SYMMETRY
+    engine.SYMMETRY = symmetry
+    try:
+        prover = Prover(load_spec(spec), Options(assumption_checks=False, vacuity=False, bmc_depth=4))
+        results = {r.name: r for r in prover.run(select(["asym"], prover.catalogue))}
+        h = prover.houdini(prover.model.assumption_ids)
+    finally:
+        engine.SYMMETRY = old
+    assert results["asym.dsc_single_cam"].status == "proved"
+    assert results["asym.dsc_never_active"].status == "violated"
+    # the image of the true one (osc's) joins the premise only under the reduction
+    assert bool(h.images) == symmetry

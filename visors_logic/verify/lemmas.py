@@ -62,17 +62,14 @@ def orbit_key(name: str) -> str | None:
     """The template of a per-member (``m<x>.``) or per-direction (``ch<c>.``) candidate: the
     candidates of one template are images of one another under a permutation of the members
     (the members are identical; the symmetric group moves any member to any member and any
-    direction to any direction). None for the others (``formation.*``: symmetric by
-    construction; properties: their images are made by permuting the frame)."""
+    direction to any direction). None for the others (``formation.*`` lemmas and properties:
+    engine.houdini checks whether each equals its images and adds them when not)."""
     for prefix in ("m", "ch"):
         if name.startswith(prefix):
             head, dot, rest = name[len(prefix):].partition(".")
             if dot and head.isdigit():
                 return f"{prefix}*.{rest}"
     return None
-
-
-SYMMETRIC = "formation."  # candidates named so are symmetric in the members by construction
 
 
 def candidates(model: FormationModel) -> dict[str, Pred]:
