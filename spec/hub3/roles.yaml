@@ -14,6 +14,12 @@ role_switch:
   # Figure 6: each member keeps the latest diagnosis of every remote), and a handover is
   # addressed to the remote of that pair only, so it moves the one role from its sender to
   # one receiver.
+  # DECISION (what a handover is sent to, with more than two members; principle 5 "Only a
+  # currently active spacecraft can delegate its role to a currently passive spacecraft", one
+  # role to one spacecraft): addressed, to the remote of the pair the FR call was about.
+  # (broadcast: to every remote; two passive members that both judge themselves healthy then
+  # both promote - compared by proof in tests/verify/test_n_members.py.)
+  handover: addressed
   max_active: 1
   # DECISION (principle 5, [FM] Table 2: only a currently active member delegates its role, and
   # "it demotes itself to passive before promoting the other"): true. The demotion and the

@@ -257,3 +257,24 @@ def test_an_asymmetric_property_is_proved_or_refuted_alike(tmp_path, symmetry):
     assert results["asym.dsc_never_active"].status == "violated"
     # the image of the true one (osc's) joins the premise only under the reduction
     assert bool(h.images) == symmetry
+
+
+@pytest.mark.slow
+def test_a_broadcast_handover_makes_two_active_with_three_members(tmp_path):
+    """A handover sent to every remote: two passive members that both accept it both promote
+    (principle 5 moves one role to one spacecraft). With two members it is the same protocol."""
+    spec = _copy(tmp_path, HUB3)
+    _edit(spec / "roles.yaml", "  handover: addressed", "  handover: broadcast")
+    prover = Prover(load_spec(spec), Options(engines=(), assumption_checks=False, vacuity=False, bmc_depth=6))
+    [result] = prover.run(select(["formation.at_most_max_active"], prover.catalogue))
+    assert result.status == "violated", result
+    final = result.counterexample["steps"][-1]["members"]
+    assert sum(m["role"] == "active" for m in final) == 2
+
+
+def test_a_broadcast_handover_is_the_same_protocol_for_two_members(tmp_path):
+    spec = _copy(tmp_path, VISORS)
+    _edit(spec / "roles.yaml", "  demote_before_promote: true", "  demote_before_promote: true\n  handover: broadcast")
+    prover = Prover(load_spec(spec), Options(assumption_checks=False, vacuity=False))
+    [result] = prover.run(select(["formation.never_both_active"], prover.catalogue))
+    assert result.status == "proved", result

@@ -73,6 +73,7 @@ class Runtime:
         self.active = spec.facts.active_role
         self.passive = spec.facts.passive_role
         self.accept_guard = E.compile_python(spec.role_switch.accept_when)
+        self.addressed = spec.role_switch.handover == "addressed"
         self.bus_edges = {(t.source, t.trigger): t for t in spec.bus.transitions}
         self.regime_edges = {(t.source, t.trigger): t for t in spec.regime_transitions}
         self.subsystems = spec.fault_response.l1.subsystems
@@ -160,7 +161,9 @@ class Runtime:
                     self.recorded_steps.append((before, inp, out))
                 stopping, delegating, notice_epoch = out["notice"]
                 valid, epoch, is_flag = out["send"]
-                to = inputs.peer or ""  # addressed to the pair's remote (more than two members)
+                # addressed to the pair's remote (more than two members), unless roles.yaml
+                # says a handover is broadcast ("": every remote may take it)
+                to = (inputs.peer or "") if self.addressed else ""
                 if stopping:
                     messages.append(ShutdownNotice(sender, bool(delegating), int(notice_epoch), to=to))
                 elif valid:

@@ -91,6 +91,9 @@ class RoleSwitch:
     recv_switch: str = "on_command"  # 'on_command' | 'self_promote'
     #: at most this many members hold the maneuvering role at once (K; 1 for VISORS)
     max_active: int = 1
+    #: more than two members: a handover goes to the FR call's peer ('addressed') or to every
+    #: remote ('broadcast'); the same thing with two
+    handover: str = "addressed"
 
 
 @dataclass(frozen=True)

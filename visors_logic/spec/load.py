@@ -518,7 +518,8 @@ class _Builder:
         return ir.RoleSwitch(bool(rs["demote_before_promote"]), int(rs["epoch_initial"]),
                              guard or E.Const(False), rs["accept_when"], rs["role_on_boot"],
                              rs["regime_on_boot"], rs.loc, epochs=bool(rs["epochs"]),
-                             recv_switch=rs["recv_switch"], max_active=max_active)
+                             recv_switch=rs["recv_switch"], max_active=max_active,
+                             handover=rs.get("handover", "addressed"))
 
     def regimes(self, doc: Node, role_ids, members: int = 2):
         regimes = self.unique(doc["regimes"], "regime")

@@ -83,6 +83,9 @@ ROLES = _file("roles", {
         "demote_before_promote": {"type": "boolean"},
         "epoch_initial": {"type": "integer", "minimum": 0},
         "accept_when": {"type": "string", "description": "Guard expression for accepting a role-switch command."},
+        "handover": {"type": "string", "enum": ["addressed", "broadcast"],
+                     "description": "More than two members: a handover goes to the remote of the FR "
+                                    "call's pair (addressed, default) or to every remote (broadcast)."},
         "max_active": {"type": "integer", "minimum": 1,
                        "description": "At most this many members hold the maneuvering role at once "
                                       "(default 1; fewer than the spacecraft)."},

@@ -186,7 +186,7 @@ class FormationModel:
                 parts.append(z3.And(inp["peer"] >= 0, inp["peer"] < self.n - 1))
         for c, (x, y) in enumerate(self.directions):
             send_valid, send_epoch, send_flag = outs[x]["send"]
-            if self.n > 2:  # addressed to this step's peer
+            if self.n > 2 and self.spec.role_switch.handover == "addressed":  # to this step's peer only
                 send_valid = ops.and_(send_valid, f.inputs[x]["peer"] == self.remotes[x].index(y))
             link = f.link[c]
             parts.append(z3.And(link["slot"] >= 0, link["slot"] < self.bound))
