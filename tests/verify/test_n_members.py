@@ -278,3 +278,29 @@ def test_a_broadcast_handover_is_the_same_protocol_for_two_members(tmp_path):
     prover = Prover(load_spec(spec), Options(assumption_checks=False, vacuity=False))
     [result] = prover.run(select(["formation.never_both_active"], prover.catalogue))
     assert result.status == "proved", result
+
+
+def test_three_agents_hand_the_role_to_one_healthy_member():
+    """Three agents over a perfect link: the active reflector's guidance stops planning ([FM]
+    Figure 13 row 11101--: the active member that lost a capability its peer has sends the
+    switch). The role goes to one healthy member; never two active; the third stays passive."""
+    from visors_logic.runtime.agent import Agent
+    from visors_logic.runtime.step import Runtime
+
+    spec = load_spec(HUB3)
+    rt = Runtime(spec)
+    ids = [s.id for s in spec.spacecraft]
+    base = rt.initial_state().evolve(bus=spec.bus.hosts_software, app_running=True, mode="science",
+                                     regime="autonomous_nominal", commissioned=True, epoch=4)
+    agents = {x: Agent(rt, x, base.evolve(role="active" if x == "r1" else "passive")) for x in ids}
+    pending: dict[str, list] = {x: [] for x in ids}
+    for t in range(200):
+        outs = {x: agents[x].tick(float(t), {"planner_ok": not (x == "r1" and t >= 10)}, inbox=pending[x])
+                for x in ids}
+        pending = {x: [m for y in ids if y != x for m in outs[y].messages] for x in ids}
+        assert sum(a.state.role == "active" for a in agents.values()) <= 1, t
+    roles = {x: a.state.role for x, a in agents.items()}
+    # r1's pairs are (hub, r2) in mission order; its first changed pair sends the handover
+    assert roles == {"hub": "active", "r1": "passive", "r2": "passive"}
+    assert agents["hub"].state.epoch == 5 and agents["r2"].state.epoch == 4
+    assert {a.state.regime for a in agents.values()} >= {"autonomous_offnominal"}

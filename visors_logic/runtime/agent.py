@@ -34,6 +34,16 @@ class Agent:
         self.db = TelemetryDB(spec, t0)
         self.statuses = dict(self.fd.healthy)
         self.seq = 0
+        # More than two members: one diagnosis per remote ([FM] Figure 6: each member stores
+        # the latest diagnosis of every remote), each with its own telemetry database (the
+        # remote-filled channels) and FD history; the L2 table runs per pair (Runtime.step with
+        # StepInputs.peer). remotes[0]'s pair is self.db / self.fd.
+        self.remotes = tuple(s.id for s in spec.spacecraft if s.id != spacecraft_id)
+        self.pairs: dict[str, tuple[TelemetryDB, FaultDetector]] = {}
+        if len(self.remotes) > 1:
+            self.pairs = {self.remotes[0]: (self.db, self.fd)}
+            self.pairs.update({r: (TelemetryDB(spec, t0), FaultDetector(spec)) for r in self.remotes[1:]})
+            self.pair_statuses = {r: dict(self.fd.healthy) for r in self.remotes}
         # The link subsystem (monitors.yaml ``subsystems``, ``meaning: link``): while L1 has it
         # off, no state of health goes out. None: the spec has no such subsystem (or L1 never
         # turns it off).
@@ -52,6 +62,9 @@ class Agent:
              ground: Iterable[GroundCommand] = (), bus_event: str | None = None,
              bus_warning: bool = False) -> StepOutputs:
         """One 1 Hz cycle. Returns what was decided and the messages to put on the ISL."""
+        if self.pairs:
+            return self._tick_pairs(t, telemetry, tuple(inbox), tuple(events), tuple(ground), bus_event,
+                                    bus_warning)
         was_running = self.state.app_running
         inbox = tuple(inbox)
         if telemetry:
@@ -78,6 +91,50 @@ class Agent:
             self.seq += 1
             out = StepOutputs(out.messages + (self.state_of_health(),), out.decision, out.log)
         return out
+
+    def _tick_pairs(self, t, telemetry, inbox, events, ground, bus_event, bus_warning) -> StepOutputs:
+        """The cycle of a member of a formation of more than two: each remote's pair is
+        diagnosed apart, and each changed pair is one FR call about that remote (its peer), as
+        consecutive steps of the definition: the first takes the ground commands, the bus and
+        the received messages, the last the events (commands, messages, FR, events: the order
+        of one cycle)."""
+        was_running = self.state.app_running
+        changed: list[str] = []
+        for r, (db, fd) in self.pairs.items():
+            if telemetry:
+                db.write(telemetry)
+            if was_running:
+                for message in inbox:
+                    if message.sender == r:
+                        db.receive(message, t)
+                self.pair_statuses[r], moved = fd.step(db.snapshot(t))
+                if moved:
+                    changed.append(r)
+        self.statuses = self.pair_statuses[self.remotes[0]]
+        peers = changed or [self.remotes[0]]
+        messages: list[Message] = []
+        logs: list[str] = []
+        decision = None
+        for i, peer in enumerate(peers):
+            first, last = i == 0, i == len(peers) - 1
+            inputs = StepInputs(self.pair_statuses[peer], peer in changed, events if last else (),
+                                ground if first else (), inbox if first and was_running else (),
+                                bus_event if first else None, bus_warning and first, peer=peer)
+            self.state, out = self.runtime.step(self.state, inputs, self.id)
+            messages += [self._stamp(m) for m in out.messages]
+            logs += out.log
+            decision = out.decision or decision
+        if self.state.app_running and not was_running:
+            for r, (db, fd) in self.pairs.items():
+                fd.reset()
+                db.values = dict(db.nominal)
+                db.last_remote_time = t
+                self.pair_statuses[r] = dict(fd.healthy)
+            self.statuses = self.pair_statuses[self.remotes[0]]
+        if self.state.app_running and self._isl_on():
+            self.seq += 1
+            messages.append(self.state_of_health())
+        return StepOutputs(tuple(messages), decision, tuple(logs))
 
     def _stamp(self, message: Message) -> Message:
         self.seq += 1
