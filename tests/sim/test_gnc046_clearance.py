@@ -1,5 +1,5 @@
 """GNC-046's shortcut (safety.rn_margin_clear): a proof that the look-ahead margin stays above the
-threshold on the whole grid, from the separation at every 10th grid time and bounds.
+threshold on the whole grid, from the closed-form e/i ellipse minimum at a few nodes and bounds.
 
 The shortcut may only answer "clear" when the full grid has nothing below the threshold, so
 time_to_risk must give exactly what the grid search alone gives (checked against a copy of the
@@ -79,8 +79,8 @@ def test_time_to_risk_is_the_grid_search_answer(state, sig, seed, q, growth, j2,
 
 @settings(max_examples=150, deadline=None)
 @given(state=states, sig=st.floats(0.001, 3.0), seed=st.integers(0, 1000), q=st.sampled_from([0.0, 3e-6]),
-       stride=st.sampled_from([1, 3, 10, 40]))
-def test_the_highest_threshold_shown_clear_is_below_the_grid_minimum(state, sig, seed, q, stride):
+       chunk=st.sampled_from([600.0, 3600.0, 21600.0, 86400.0]))
+def test_the_highest_threshold_shown_clear_is_below_the_grid_minimum(state, sig, seed, q, chunk):
     # "clear" is monotonic in the threshold: bisect for the highest threshold it still shows clear
     # and compare with the true minimum margin on the grid
     model = _model()
@@ -89,12 +89,12 @@ def test_the_highest_threshold_shown_clear_is_below_the_grid_minimum(state, sig,
     sep, sigma = rn_margin(model, roe, cov, tau)
     worst = float(np.min(sep - 3.0 * np.sqrt(sigma * sigma + q * tau)))
     lo, hi = worst - 2000.0, worst + 10.0
-    assert not rn_margin_clear(model, roe, cov, tau, hi, 3.0, q, 0.0, stride)
-    if not rn_margin_clear(model, roe, cov, tau, lo, 3.0, q, 0.0, stride):
+    assert not rn_margin_clear(model, roe, cov, tau, hi, 3.0, q, 0.0, chunk)
+    if not rn_margin_clear(model, roe, cov, tau, lo, 3.0, q, 0.0, chunk):
         return
     for _ in range(60):
         mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if rn_margin_clear(model, roe, cov, tau, mid, 3.0, q, 0.0, stride) else (lo, mid)
+        lo, hi = (mid, hi) if rn_margin_clear(model, roe, cov, tau, mid, 3.0, q, 0.0, chunk) else (lo, mid)
     assert lo + CLEAR_TOL_M <= worst
 
 
@@ -126,6 +126,19 @@ def test_rn_track_is_rn_rows_times_the_state(j2, decay):
         assert np.max(np.abs(got_n - want_n)) < 1e-12 * scale + 1e-12
 
 
+@pytest.mark.parametrize("j2", [True, False])
+def test_rn_elements_are_the_propagated_state(j2):
+    model = _model(j2=j2)
+    tau = np.linspace(0.0, 86400.0, 97)
+    for roe in (G.science_roe(A_600_M), _state(150.0, 40.0, 0.3, 2.0, 2.5, -60.0)):
+        want = model.propagate(roe, tau)[:, RN5]
+        got = np.stack(model.rn_elements(roe, tau), axis=1)
+        one = np.array([model.rn_elements1(roe, t) for t in tau])
+        scale = float(np.linalg.norm(roe))
+        assert np.max(np.abs(got - want)) < 1e-13 * scale
+        assert np.max(np.abs(one - want)) < 1e-13 * scale
+
+
 @settings(max_examples=60, deadline=None)
 @given(state=states, e=st.floats(0.0, 0.02), argp=st.floats(0.0, 2 * math.pi), inc=st.floats(0.1, 3.0),
        rate=st.sampled_from([0.0, RATE, 50 * RATE]), j2=st.booleans())
@@ -143,3 +156,30 @@ def test_secular_bounds_hold_on_dense_samples(state, e, argp, inc, rate, j2):
     mid = 0.5 * (tau[1:] + tau[:-1])
     dx = (model.propagate(roe, mid + h)[:, RN5] - model.propagate(roe, mid - h)[:, RN5]) / (2 * h)
     assert np.max(np.linalg.norm(dx, axis=1)) <= v_max * (1 + 1e-6) + 1e-20
+
+
+def test_a_crossing_between_two_nodes_is_not_cleared():
+    # 600 m e/i vectors turning (J2: perigee rotation of de, nodal drift of di) through
+    # perpendicular half a day later: the ellipse passes through the origin between the nodes of
+    # a one-day chunk whose ends are > 10 m clear. Only the drift bound between the nodes (V) keeps
+    # the shortcut from calling this clear.
+    model = _model()
+    ang_i = 0.4
+
+    def s_min_at_noon(ang_e):  # the closed-form ellipse minimum [m] half a day later
+        e = model.rn_elements1(_state(600.0, 600.0, ang_e, ang_i, 0.0, 0.0), 43200.0)
+        return A_600_M * float(G.closed_form_min_rn(np.array([e[0], 0.0, *e[1:]]), 1.0))
+
+    offsets = ang_i - math.pi / 2 + np.linspace(-0.1, 0.1, 4001)
+    ang_e = float(offsets[np.argmin([s_min_at_noon(x) for x in offsets])])
+    roe = _state(600.0, 600.0, ang_e, ang_i, 0.0, 0.0)
+    nav = np.diag((np.array([0.1, 2, 1, 1, 1, 1]) * 0.01 / A_600_M) ** 2)
+    tau = np.arange(0.0, 86400.0 + 30.0, 30.0)
+    sep, sigma = rn_margin(model, roe, nav, tau)
+    worst = float(np.min(sep - 3 * sigma))  # (the 30 s grid misses the exact crossing by metres)
+    ends = [model.rn_elements1(roe, t) for t in (0.0, 86400.0)]
+    clear_ends = min(A_600_M * float(G.closed_form_min_rn(np.array([e[0], 0.0, *e[1:]]), 1.0)) for e in ends)
+    assert clear_ends > worst + 4.0
+    # a threshold the grid crosses (so "clear" would be false) but both nodes clear by metres
+    for chunk in (86400.0, 21600.0):
+        assert not rn_margin_clear(model, roe, nav, tau, worst + 0.5, chunk_s=chunk)

@@ -352,12 +352,11 @@ def time_to_risk(model: RelativeOrbitModel, roe: np.ndarray, cov: np.ndarray, gr
     sigma: the propagated covariance, grown by the process noise over the look-ahead
     (sqrt(sigma^2 + q_rn tau): no measurement is assumed in the future) plus an optional linear
     growth. Most evaluations are settled without the grid: when safety.rn_margin_clear proves the
-    margin above the threshold at every grid time (from the separation at every 20th, or 10th, grid time,
-    a Lipschitz bound between them and a bound of sigma over the horizon) the answer is None, as
-    the grid's would be; otherwise the grid is evaluated as before."""
+    margin above the threshold over the horizon (the closed-form e/i ellipse minimum at one node
+    an hour, bounds of the drift between nodes and of sigma) the answer is None, as the grid's
+    would be; otherwise the grid is evaluated as before."""
     tau = np.arange(0.0, c.horizon_s + c.grid_s, c.grid_s)
-    if any(rn_margin_clear(model, roe, cov, tau, c.threshold_m, c.n_sigma, q_rn_m2_s, growth_m_per_s, stride)
-           for stride in (20, 10)):
+    if rn_margin_clear(model, roe, cov, tau, c.threshold_m, c.n_sigma, q_rn_m2_s, growth_m_per_s):
         return None  # a lower bound of the margin clears the threshold on the whole grid
     sep, sigma = rn_margin(model, roe, cov, tau)
     if q_rn_m2_s:

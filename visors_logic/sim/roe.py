@@ -371,7 +371,6 @@ class RelativeOrbitModel:
         ``phases``: self.phases(dt_s) (of this model's factors), when the caller has them."""
         tau = np.atleast_1d(np.asarray(dt_s, dtype=float)).ravel()
         x = np.asarray(roe0, dtype=float).reshape(6)
-        da, ex, ey, ix, iy = float(x[0]), float(x[2]), float(x[3]), float(x[4]), float(x[5])
         c, f = self.chief, self.factors
         a: np.ndarray | float = c.a_m
         if self.chief_a_rate_m_s:  # the chief's decay slows u quadratically: no shared phases
@@ -384,10 +383,46 @@ class RelativeOrbitModel:
             cn, sn, cr, sr = phases if phases is not None else self.phases(tau)
             c0, s0 = math.cos(c.u_rad), math.sin(c.u_rad)
             cu, su = c0 * cn - s0 * sn, s0 * cn + c0 * sn
+        x_da, x_ex, x_ey, x_ix, x_iy = self._rn_elements(x, tau, cr, sr)
+        return a * (x_da - x_ex * cu - x_ey * su), a * (x_ix * su - x_iy * cu)
+
+    def rn_elements(self, roe0: np.ndarray, dt_s: np.ndarray) -> tuple[np.ndarray, ...]:
+        """The propagated (da, dex, dey, dix, diy) (K,) each at epoch + dt_s of ROE roe0 at epoch
+        (propagate's columns but dlambda, from the STM rows contracted with roe0 first: 1-D
+        operations only; GNC-046's clearance test, safety.py)."""
+        tau = np.atleast_1d(np.asarray(dt_s, dtype=float)).ravel()
+        _, _, cr, sr = self.phases(tau)
+        return self._rn_elements(np.asarray(roe0, dtype=float).reshape(6), tau, cr, sr)
+
+    def rn_elements1(self, roe0: np.ndarray | list, dt_s: float) -> tuple[float, float, float, float, float]:
+        """rn_elements at one scalar dt_s, with scalar math (a handful of nodes: cheaper than numpy)."""
+        tau = float(dt_s)
+        x = [float(v) for v in roe0]
+        da, ex, ey, ix, iy = x[0], x[2], x[3], x[4], x[5]
+        x_da = da + self.da_rate_per_s * tau
+        if not self.j2:
+            return x_da, ex, ey, ix, iy
+        c, f = self.chief, self.factors
+        kap, big_g = f.kappa, 1.0 / f.eta ** 2
+        Q, S, T = f.Q, f.S, f.T
+        rot = f.argp_rate * tau
+        cr, sr = math.cos(rot), math.sin(rot)
+        exf, eyf = c.e_x * cr - c.e_y * sr, c.e_x * sr + c.e_y * cr
+        proj = c.e_x * ex + c.e_y * ey
+        kt = kap * tau
+        rate = self.da_rate_per_s
+        w = kt * (3.5 * Q * da - 4.0 * big_g * Q * proj + 5.0 * S * ix) + (1.75 * kap * Q * rate) * tau * tau
+        return (x_da, cr * ex - sr * ey + eyf * w, sr * ex + cr * ey - exf * w, ix,
+                iy + kt * (3.5 * S * da - 4.0 * big_g * S * proj + 2.0 * T * ix) + (1.75 * kap * S * rate) * tau * tau)
+
+    def _rn_elements(self, x: np.ndarray, tau: np.ndarray, cr: np.ndarray, sr: np.ndarray) -> tuple[np.ndarray, ...]:
+        da, ex, ey, ix, iy = float(x[0]), float(x[2]), float(x[3]), float(x[4]), float(x[5])
         rate = self.da_rate_per_s
         x_da = da + rate * tau
+        ones = np.ones_like(tau)
         if not self.j2:  # Keplerian: the RN-plane ROE are constant but for da's drag drift
-            return a * (x_da - ex * cu - ey * su), a * (ix * su - iy * cu)
+            return x_da, ex * ones, ey * ones, ix * ones, iy * ones
+        c, f = self.chief, self.factors
         kap, big_g = f.kappa, 1.0 / f.eta ** 2
         Q, S, T = f.Q, f.S, f.T
         exi, eyi = c.e_x, c.e_y
@@ -400,7 +435,7 @@ class RelativeOrbitModel:
         x_ex = cr * ex - sr * ey + eyf * w
         x_ey = sr * ex + cr * ey - exf * w
         x_iy = iy + kt * (3.5 * S * da - 4.0 * big_g * S * proj + 2.0 * T * ix) + (1.75 * kap * S * rate) * tau * tau
-        return a * (x_da - x_ex * cu - x_ey * su), a * (ix * su - x_iy * cu)
+        return x_da, x_ex, x_ey, ix * ones, x_iy
 
     def rn_rows(self, dt_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         """The radial and normal rows (K, 6) each of J(a(t), u(t)) Phi(t) at epoch + dt_s: the

@@ -155,11 +155,9 @@ CLEAR_TOL_M = 1.0e-6
 
 
 _RN5 = np.array([DA, DEX, DEY, DIX, DIY])
-#: rn_margin_clear's node phases per (orbit rates, grid): the GNC-046 grid is the same all run.
-_PHASES: dict[tuple, tuple[np.ndarray, ...]] = {}
 
 
-def secular_bounds(model: RelativeOrbitModel, roe0: np.ndarray, horizon_s: float) -> tuple[float, float, float]:
+def secular_bounds(model: RelativeOrbitModel, roe0: np.ndarray | list, horizon_s: float) -> tuple[float, float, float]:
     """(X, V, eps): bounds over 0 <= tau <= horizon_s of |x5(tau)|, |dx5/dtau| [1/s] and
     ||Phi55(tau)|| - 1, where x5 = (da, dex, dey, dix, diy) of the propagated ROE (J2 STM and the
     differential-drag response; dlambda does not enter the RN position, nor does it feed the
@@ -170,8 +168,8 @@ def secular_bounds(model: RelativeOrbitModel, roe0: np.ndarray, horizon_s: float
     (eyf, -exf) times one row, |(exf, eyf)| = |e| (the chief's e-vector only rotates), and the
     rotation's derivative is w times a rotation. Every bound is monotonic in tau: taken at the
     horizon."""
-    x5 = np.asarray(roe0, dtype=float).reshape(6)[_RN5]
-    n0 = float(np.linalg.norm(x5))
+    x = [float(v) for v in np.asarray(roe0, dtype=float).reshape(6)]
+    n0 = math.sqrt(x[DA] ** 2 + x[DEX] ** 2 + x[DEY] ** 2 + x[DIX] ** 2 + x[DIY] ** 2)
     h = float(horizon_s)
     rate = abs(model.da_rate_per_s)
     if not model.j2:
@@ -199,50 +197,49 @@ def secular_bounds(model: RelativeOrbitModel, roe0: np.ndarray, horizon_s: float
 
 def rn_margin_clear(model: RelativeOrbitModel, roe0: np.ndarray, covariance0: np.ndarray, dt_s: np.ndarray,
                     threshold_m: float, n_sigma: float = 3.0, q_rn_m2_s: float = 0.0,
-                    growth_m_per_s: float = 0.0, stride: int = 10) -> bool:
+                    growth_m_per_s: float = 0.0, chunk_s: float = 21600.0) -> bool:
     """Whether the GNC-046 margin sep - n_sigma (sqrt(sigma^2 + q_rn tau) + growth tau) of
     rn_margin is provably at least threshold_m + CLEAR_TOL_M at every time of the grid dt_s
     (ascending, >= 0) -- then a search of that grid finds nothing below the threshold -- from
-    the separation at every ``stride``-th grid time only, no covariance propagation. False means
-    "not shown", not "below".
+    the relative orbit at one node every ``chunk_s`` (at most) only, no covariance propagation and no
+    sampling of the orbit. False means "not shown", not "below".
 
-    Between two such nodes (tau_a, tau_b, h apart) sep >= (sep_a + sep_b - L h) / 2 with L
-    the Lipschitz bound a (u' X + sqrt(2) V) of sep (d/dtau of J(u) x5: the u-derivative of J's
-    rows acts on (de, di) with unit-norm rows, ||J|| = sqrt(2) a; X, V from secular_bounds);
-    sigma <= sqrt(2) a sqrt(lambda_max(P0_55)) (1 + eps) everywhere (the RN rows of J Phi are
-    J5 Phi55; lambda_max bounded by the trace and the largest absolute row sum), and the q_rn
-    and growth terms are largest at tau_b. Models whose chief decays (a varying u rate) are not
-    handled (False)."""
+    Over any argument of latitude the RN position is a (da, 0) + A (cos u, sin u) with
+    A = [[-dex, -dey], [-diy, dix]], so sep >= a (s_min(A) - |da|), s_min(A) the closed-form
+    minimum of the e/i ellipse (min_rn_separation, D'Amico & Montenbruck 2006). Between nodes
+    (tau_a, tau_b, h apart) s_min moves by at most |d(de, di)/dtau| h <= V h (Weyl: singular
+    values are 1-Lipschitz in the matrix; V from secular_bounds), da is linear in tau, sigma <=
+    sqrt(2) a sqrt(lambda_max(P0_55)) (1 + eps) everywhere (the RN rows of J Phi are J5 Phi55;
+    lambda_max bounded by the trace), and the q_rn and growth
+    terms are largest at tau_b. Models whose chief decays (a varying) are not handled (False)."""
     tau = np.atleast_1d(np.asarray(dt_s, dtype=float)).ravel()
-    if (tau.size < 2 or model.chief_a_rate_m_s or n_sigma < 0.0 or q_rn_m2_s < 0.0 or tau[0] < 0.0
-            or stride < 1):
+    if (tau.size < 1 or model.chief_a_rate_m_s or n_sigma < 0.0 or q_rn_m2_s < 0.0 or tau[0] < 0.0
+            or not chunk_s > 0.0):
         return False
-    idx = np.arange(0, tau.size, stride)
-    if idx[-1] != tau.size - 1:
-        idx = np.append(idx, tau.size - 1)
-    t = tau[idx]
-    f = model.factors
-    key = (f.arg_latitude_rate, f.argp_rate, model.j2, t.size, t.tobytes())
-    phases = _PHASES.get(key)
-    if phases is None:
-        if len(_PHASES) >= 8:
-            _PHASES.clear()
-        phases = _PHASES[key] = model.phases(t)
-    r_r, r_n = model.rn_track(roe0, t, phases)
-    sep = np.hypot(r_r, r_n)
-    x_max, v_max, eps = secular_bounds(model, roe0, float(t[-1]))
+    horizon = float(tau[-1])
+    m = max(1, math.ceil(horizon / chunk_s))
+    h = horizon / m
+    x0 = np.asarray(roe0, dtype=float).reshape(6).tolist()
+    _, v_max, eps = secular_bounds(model, x0, horizon)
     a = model.chief.a_m
-    u_rate = model.factors.arg_latitude_rate if model.j2 else model.factors.n
-    lip = a * (abs(u_rate) * x_max + math.sqrt(2.0) * v_max)
-    p55 = np.asarray(covariance0, dtype=float).reshape(6, 6)[_RN5][:, _RN5]
-    # lambda_max of a covariance is at most its trace and its largest absolute row sum
-    lam = max(min(float(np.trace(p55)), float(np.max(np.sum(np.abs(p55), axis=1)))), 0.0)
+    p = np.asarray(covariance0, dtype=float).reshape(6, 6)
+    # lambda_max of the RN block of a covariance is at most its trace (all but dlambda)
+    lam = max(float(p.trace()) - float(p[1, 1]), 0.0)
     sigma2 = 2.0 * a * a * lam * (1.0 + eps) ** 2
-    tb = t[1:]
-    spread = np.sqrt(sigma2 + q_rn_m2_s * tb) + (growth_m_per_s * tb if growth_m_per_s >= 0.0
-                                                 else growth_m_per_s * t[:-1])
-    lower = 0.5 * (sep[:-1] + sep[1:] - lip * np.diff(t)) - n_sigma * spread
-    return bool(np.all(lower >= threshold_m + CLEAR_TOL_M))
+    limit = threshold_m + CLEAR_TOL_M
+    prev: tuple[float, float] | None = None
+    for k in range(m + 1):  # a handful of nodes: scalar math
+        tk = h * k
+        da, ex, ey, ix, iy = model.rn_elements1(x0, tk)
+        denom = ex * ex + ey * ey + ix * ix + iy * iy + math.hypot(ex + ix, ey + iy) * math.hypot(ex - ix, ey - iy)
+        s_min = math.sqrt(2.0) * abs(ex * ix + ey * iy) / math.sqrt(denom) if denom > 0.0 else 0.0
+        if prev is not None:
+            sep = a * (0.5 * (prev[0] + s_min - v_max * h) - max(prev[1], abs(da)))
+            grown = growth_m_per_s * (tk if growth_m_per_s >= 0.0 else tk - h)
+            if not sep - n_sigma * (math.sqrt(sigma2 + q_rn_m2_s * tk) + grown) >= limit:
+                return False
+        prev = (s_min, abs(da))
+    return True
 
 
 def _margin(model, roe0, cov0, t, n_sigma):
