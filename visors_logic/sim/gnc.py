@@ -318,7 +318,7 @@ def measure(navs: list, t: float, true_mean_roe: np.ndarray, model: RelativeOrbi
             n._propagate(t - n.t)
         xs, ps = np.array([n.x for n in navs]), np.array([n.P for n in navs])
     m_inv, r = first._measurement_map(model)
-    noise = np.array([n._r_sd * n.rng.standard_normal(6) for n in navs])
+    noise = np.array([n.rng.standard_normal(6) for n in navs]) * first._r_sd
     zs = np.asarray(true_mean_roe, float) + (m_inv @ noise[..., None])[..., 0]
     k = np.linalg.solve(ps + r, ps).transpose(0, 2, 1)  # P S^-1 (both symmetric)
     xs = xs + (k @ (zs - xs)[..., None])[..., 0]
