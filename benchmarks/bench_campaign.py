@@ -12,7 +12,9 @@ random FMECA fault, blackouts, bus-exit warnings; ROE plant, event stepping):
   runs loop (the SQLite commits included), and the extrapolated wall time of 1,000 pair-days
   (the issue's target: <= 120 s on this 2-core machine), and the CPU seconds per pair-day
   (this process and its reaped workers), whose ratio to the plain sim's does not depend on what
-  else runs on the machine;
+  else runs on the machine, with the wall time 1,000 pair-days would take on that many free
+  cores (CPU per pair-day x 1,000 / workers: the figure to compare with the target when other
+  work shares the machine);
 * the store's overhead per run: one committed transaction of a typical record.
 
 Run: .venv/bin/python benchmarks/bench_campaign.py [--runs N] [--json FILE]
@@ -115,12 +117,14 @@ def main() -> None:
     figures: dict = {"baseline_sim_s_per_pair_day": round(base_s / base_days, 3),
                      "baseline_cpu_s_per_pair_day": round(base_cpu / base_days, 3), "configurations": {}}
     configs = [("1 worker (in process)", ["--workers", "1"]), ("2 local processes", ["--workers", "2"])]
+    n_workers = {"1 worker (in process)": 1, "2 local processes": 2, "Dask LocalCluster, 2 worker processes": 2}
     try:
         import distributed  # noqa: F401
         configs.append(("Dask LocalCluster, 2 worker processes", ["dask"]))
     except ImportError:
         print("distributed is not installed: no Dask figure")
     for label, extra in configs:
+        workers = n_workers[label]
         c0 = cpu_s()
         if extra == ["dask"]:
             from distributed import LocalCluster
@@ -133,13 +137,20 @@ def main() -> None:
         r["ratio_to_plain_sim"] = round(r["pair_days_per_s"] / base_rate, 3)
         r["cpu_s_per_pair_day"] = round(cpu / args.runs, 3)
         r["cpu_ratio_to_plain_sim"] = round((base_cpu / base_days) / (cpu / args.runs), 3)
+        # what 1,000 pair-days would take if the workers had their cores to themselves (the CPU
+        # per pair-day shared by the workers; the command's fixed costs -- validation, pool or
+        # cluster start-up, report -- spread over these runs only, so pessimistic): independent
+        # of other load on the machine
+        r["extrapolated_1000_pair_days_s_from_cpu"] = round(1000 * (cpu / args.runs) / workers, 1)
         r["load_average"] = float(open("/proc/loadavg").read().split()[0])
         figures["configurations"][label] = r
         print(f"{label}: {r['runs']} pair-days in {r['wall_s_runs']:.1f} s (command {r['wall_s_command']:.1f} s): "
               f"{r['runs_per_s']:.3f} runs/s, {r['pair_days_per_s']:.3f} pair-days/s = "
               f"{r['ratio_to_plain_sim']:.2f} x the plain sim; 1,000 pair-days ~ "
               f"{r['extrapolated_1000_pair_days_s']:.0f} s (target 120 s); CPU {r['cpu_s_per_pair_day']:.2f} s per "
-              f"pair-day = {r['cpu_ratio_to_plain_sim']:.2f} x the plain sim's efficiency; load {r['load_average']}")
+              f"pair-day = {r['cpu_ratio_to_plain_sim']:.2f} x the plain sim's efficiency (1,000 pair-days on "
+              f"{workers} free core(s) ~ {r['extrapolated_1000_pair_days_s_from_cpu']:.0f} s); "
+              f"load {r['load_average']}")
     per_run = store_overhead()
     figures["store_overhead_s_per_run"] = per_run
     figures["store_overhead_fraction_of_a_pair_day"] = round(per_run / (base_s / base_days), 6)
