@@ -312,3 +312,30 @@ def test_cli_decide_offnominal_gate(capsys, repo):
     assert code == 0 and result["level"] == "none" and result["gated"] is True
     code, out, _ = run_decide(capsys, repo, *base)
     assert json.loads(out)["level"] == "L2"
+
+
+@pytest.mark.parametrize("spec_dir", ["visors", "visors_conops2022"])
+def test_straight_line_candidate_equals_the_loop(repo, spec_dir):
+    """The generated FR function (FaultResponder.candidate) returns the same Decision object as
+    the loop over the levels (candidate_loop) on every L2 input x every L1/L3 status
+    combination x role, with subsystems on/off and power cycles below/at the limit."""
+    from visors_logic.spec.load import load_spec
+
+    spec = load_spec(repo / "spec" / spec_dir)
+    fr = Runtime(spec).responder
+    l2, l1 = list(fr.l2_inputs), sorted({r.status for r in spec.fault_response.l1.rules} | {fr.l3_status})
+    healthy = {s.id: s.polarity == "working" for s in spec.statuses}
+    n_sub = len(spec.fault_response.l1.subsystems)
+    limit = spec.fault_response.l1.power_cycle_limit
+    checked = 0
+    for bits in itertools.product((False, True), repeat=len(l2)):
+        for faults in itertools.chain([()], itertools.combinations(l1, 1), itertools.combinations(l1, 2)):
+            statuses = dict(healthy, **dict(zip(l2, bits)), **{f: True for f in faults})
+            for role in spec.role_ids:
+                for on, cycles in (((True,) * n_sub, (0,) * n_sub), ((False,) * n_sub, (limit,) * n_sub),
+                                   ((True,) * n_sub, (limit,) * n_sub)):
+                    env = dict(statuses, role=role, mode="science", regime="autonomous_nominal")
+                    assert fr.candidate(statuses, role, on, cycles, env) is \
+                        fr.candidate_loop(statuses, role, on, cycles, env), (bits, faults, role, on, cycles)
+                    checked += 1
+    assert checked > 10_000

@@ -13,7 +13,8 @@ the L2 table becomes a lookup array over the 2**n input combinations, and every 
 """
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
 
 from ..spec import ir
 from .state import NO_DECISION, Decision
@@ -49,6 +50,47 @@ class FaultResponder:
                               rule=f"l1.{r.status}", reason=f"{r.status}: {r.action} {r.subsystem}"))
                     for r in fr.l1.rules]
         self._l2 = {role: self._l2_lookup(role) for role in roles}
+        # The call as one generated straight-line function (checked equal to candidate_loop).
+        self.candidate: Callable[..., Decision] = self._straight_line()
+
+    def _straight_line(self) -> Callable[..., Decision]:
+        """:meth:`candidate_loop` unrolled for this spec: the levels in the spec's order, each
+        L1 rule one test, the L2 index one expression. The source holds only this module's
+        own tokens, indices and counts: status ids, decisions and tables are bound as values
+        (``s3``, ``d3``), so no spec text is ever compiled. tests/test_l2_table.py checks it
+        against the loop on every L2 input and L1 combination."""
+        names: dict[str, Any] = {"NO": NO_DECISION, "L3": self._l3, "L2": self._l2, "ACTIVE": self.active_role,
+                       "OVR": self._l3_override[0] if self._l3_override else None,
+                       "OVR_D": self._l3_override[1] if self._l3_override else None}
+        out = ["def candidate(statuses, role, subsystem_on, power_cycles, env=None):"]
+        limit = int(self.l1.power_cycle_limit)
+        for level in self.order:
+            if level == "L3":
+                names["S_L3"] = self.l3_status
+                out.append("    if statuses[S_L3]:")
+                if self._l3_override is not None:
+                    out += ["        if role == ACTIVE and OVR(env if env is not None else statuses):",
+                            "            return OVR_D"]
+                out.append("        return L3[role]")
+            elif level == "L1":
+                for i, (status, sub, action, decision) in enumerate(self._l1):
+                    names[f"s{i}"], names[f"d{i}"] = status, decision
+                    test = f"statuses[s{i}] and subsystem_on[{int(sub)}]"
+                    if action != "turn_off":
+                        test += f" and power_cycles[{int(sub)}] < {limit}"
+                    out += [f"    if {test}:", f"        return d{i}"]
+            else:
+                n = len(self.l2_inputs)
+                terms = []
+                for i, name in enumerate(self.l2_inputs):
+                    names[f"i{i}"] = name
+                    terms.append(f"({1 << (n - 1 - i)} if statuses[i{i}] else 0)")
+                out += [f"    d = L2[role][{' | '.join(terms) or '0'}]", "    if d.level is not None:",
+                        "        return d"]
+        out.append("    return NO")
+        scope = dict(names)
+        exec(compile("\n".join(out), f"<fr of {self.spec.name}>", "exec"), scope)  # our own source
+        return scope["candidate"]
 
     # -- precomputation
     def _l3_decision(self, l3: ir.L3, role: str) -> Decision:
@@ -85,11 +127,12 @@ class FaultResponder:
             index = (index << 1) | (1 if statuses[name] else 0)
         return index
 
-    def candidate(self, statuses: Mapping[str, bool], role: str,
-                  subsystem_on: Sequence[bool], power_cycles: Sequence[int],
-                  env: Mapping | None = None) -> Decision:
+    def candidate_loop(self, statuses: Mapping[str, bool], role: str,
+                       subsystem_on: Sequence[bool], power_cycles: Sequence[int],
+                       env: Mapping | None = None) -> Decision:
         """The response before regime rules and gating: the first level that applies.
-        ``env`` (statuses plus the member's state names) is read only by an L3 override."""
+        ``env`` (statuses plus the member's state names) is read only by an L3 override.
+        (``candidate`` is this, unrolled per spec by :meth:`_straight_line`.)"""
         for level in self.order:
             if level == "L3":
                 if statuses[self.l3_status]:
