@@ -1,7 +1,7 @@
 """Every command on a spec of three members (spec/hub3): what passes `check` never crashes.
 
-`check`, `decide`, `prove`, `generate` and `report` take any number of members; the commands
-that run two agents over one link (`fuzz`, `sim`, the promela backend, SPIN's cross-check)
+`check`, `decide`, `prove`, `generate`, `report` and `fuzz` take any number of members; the
+commands that run two agents over one link (`sim`, the promela backend, SPIN's cross-check)
 refuse it as bad input (exit 2) with the reason, never an internal error.
 """
 from __future__ import annotations
@@ -29,6 +29,7 @@ def _hub3_scenario(tmp_path: Path) -> Path:
     (["decide", HUB3, "--role", "active", "--mode", "science", "--regime", "autonomous_nominal",
       "--status", "maneuver_planning_local=0"], "send_switch"),
     (["prove", HUB3, "--only", "l2.complete", "l2.congruent"], "PROVED"),
+    (["fuzz", HUB3, "--examples", "3", "--steps", "10", "--seed", "0"], "no violation found"),
 ])
 def test_commands_that_take_any_number_of_members(tmp_path, cli, argv, text):
     r = cli(*argv)
@@ -45,11 +46,10 @@ def test_generate_and_report_take_three_members(tmp_path, cli):
 
 
 @pytest.mark.parametrize("argv", [
-    lambda t: ["fuzz", HUB3, "--examples", "1"],
     lambda t: ["sim", _hub3_scenario(t)],
     lambda t: ["generate", HUB3, "--out", t / "g", "--backend", "promela"],
     lambda t: ["prove", HUB3, "--cross-check", "spin"],
-], ids=["fuzz", "sim", "promela", "spin"])
+], ids=["sim", "promela", "spin"])
 def test_two_agent_commands_refuse_more_members_as_bad_input(tmp_path, cli, argv):
     r = cli(*argv(tmp_path))
     assert r.code == 2, r

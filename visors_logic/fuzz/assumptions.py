@@ -1,11 +1,12 @@
 """The spec's environment assumptions on ground commands, as predicates on a concrete World.
 
 These are the predicates of :data:`visors_logic.verify.formation.ENV_ASSUMPTIONS` (same names,
-same meaning), evaluated on the runtime state instead of Z3 terms. Each takes the world (its
-two members' states and the role messages in flight on both links) and the ground commands
-of one tick (member -> command, at most one per member) and says whether the ground may send
-them. The fuzzer generates only ground behaviour every assumption in force allows; dropping
-one (``--drop-assumption``) lets it generate the behaviour the assumption forbids.
+same meaning, for any number of members), evaluated on the runtime state instead of Z3
+terms. Each takes the world (its members' states and the role messages in flight on every
+direction of the link) and the ground commands of one tick (member -> command, at most one
+per member) and says whether the ground may send them. The fuzzer generates only ground
+behaviour every assumption in force allows; dropping one (``--drop-assumption``) lets it
+generate the behaviour the assumption forbids.
 
 ``link.bounded`` (the link holds a bounded number of messages) is enforced by the link, not
 here: dropping it makes both link bounds unlimited.
@@ -21,7 +22,7 @@ Ground = Mapping[str, GroundCommand]
 
 
 def _role_epoch_fresh(world: World, ground: Ground) -> bool:
-    """A ground role assignment's epoch exceeds both members' reported epochs (and so every
+    """A ground role assignment's epoch exceeds every member's reported epoch (and so every
     epoch on the link: a message carries at most its sender's epoch)."""
     for cmd in ground.values():
         if cmd.kind == "role":
@@ -31,28 +32,30 @@ def _role_epoch_fresh(world: World, ground: Ground) -> bool:
 
 
 def _roles_only_on_ground(world: World, ground: Ground) -> bool:
-    """Roles are set only while both members are in a ground-controlled (non-autonomous) regime."""
+    """Roles are set only while every member is in a ground-controlled (non-autonomous) regime."""
     if any(cmd.kind == "role" for cmd in ground.values()):
         return all(world.state(x).regime in world.ground_regimes for x in world.ids)
     return True
 
 
 def _autonomy_needs_one_active(world: World, ground: Ground) -> bool:
-    """The autonomous nominal regime is started on a member only when one member is active and
-    the other passive, both report the same role epoch (what the ground sees after assigning
-    both roles together with one fresh epoch, or after a completed handover), and no role
-    command goes up in the same tick."""
+    """The autonomous nominal regime is started on a member only when exactly ``max_active``
+    (roles.yaml) members are active and every other passive (two members, max_active 1: one
+    active, the other passive), all report the same role epoch (what the ground sees after
+    assigning all roles together with one fresh epoch, or after a completed handover), and no
+    role command goes up in the same tick."""
     spec = world.spec
     nominal = spec.facts.nominal_regime
     starts = {t.trigger for t in spec.regime_transitions if t.kind == "command" and t.target == nominal}
     active, passive = spec.maneuvering_role, spec.non_maneuvering_role
-    for x, cmd in ground.items():
+    for cmd in ground.values():
         if cmd.kind == "regime" and cmd.name in starts:
-            me, other = world.state(x).role, world.state(world.other(x)).role
-            if not ((me == active and other == passive) or (me == passive and other == active)):
+            roles = [world.state(y).role for y in world.ids]
+            if roles.count(active) != spec.role_switch.max_active or \
+                    any(r not in (active, passive) for r in roles):
                 return False
             # Without epochs (roles.yaml) there is nothing the ground could compare.
-            if spec.role_switch.epochs and world.state(x).epoch != world.state(world.other(x)).epoch:
+            if spec.role_switch.epochs and len({world.state(y).epoch for y in world.ids}) > 1:
                 return False
             if any(c.kind == "role" for c in ground.values()):
                 return False

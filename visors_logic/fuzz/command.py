@@ -1,4 +1,4 @@
-"""``visors-logic fuzz``: drive two runtime agents over a faulty ISL and check the properties."""
+"""``visors-logic fuzz``: drive the spec's runtime agents over a faulty ISL and check the properties."""
 from __future__ import annotations
 
 import os
@@ -11,7 +11,7 @@ from ..errors import EXIT_OK
 
 def register(sub) -> None:
     p = sub.add_parser(
-        "fuzz", help="fuzz two runtime agents over a faulty link against the named properties "
+        "fuzz", help="fuzz the spec's runtime agents over a faulty link against the named properties "
                      "(exit 0 none violated, 1 violated, 2 invalid)")
     p.add_argument("spec_dir", type=Path)
     p.add_argument("--examples", type=int, default=200, metavar="N", help="runs to try (default 200)")
@@ -36,11 +36,10 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from ..errors import UsageError, outcome, require_pair
+    from ..errors import UsageError, outcome
     from ..spec.load import load_spec
 
     spec = load_spec(args.spec_dir)
-    require_pair(spec, "fuzz")
     try:
         import hypothesis  # noqa: F401
     except ImportError:

@@ -1,7 +1,7 @@
-"""The fuzzing world: two runtime :class:`~visors_logic.Agent` s, a clock and a faulty ISL.
+"""The fuzzing world: the spec's N runtime :class:`~visors_logic.Agent` s, a clock and a faulty ISL.
 
 This drives the real code (``Agent.tick``, the same object a flight simulation imports), not the
-Z3 model. One :meth:`World.tick` is one FD cycle of both members:
+Z3 model. One :meth:`World.tick` is one FD cycle of every member:
 
 1. each direction of the link hands its receiver what its current *behaviour* lets through;
 2. each member ticks with its telemetry writes, received messages, at most one ground command,
@@ -10,7 +10,8 @@ Z3 model. One :meth:`World.tick` is one FD cycle of both members:
 3. the messages each member sent go onto its outgoing link;
 4. the named properties are checked on the transition and on the new formation state.
 
-**The link** (one :class:`Link` per direction) has a behaviour that persists until changed:
+**The link** (one :class:`Link` per direction, i.e. per ordered pair of members, in the order of
+:func:`visors_logic.spec.observables.link_directions`) has a behaviour that persists until changed:
 ``deliver`` (everything in flight, in order), ``drop`` (everything in flight is lost), ``delay``
 (nothing is delivered, everything stays), ``duplicate`` (everything is delivered and kept for
 one more delivery) and ``reorder`` (everything is delivered in reverse order); only ``deliver``
@@ -23,11 +24,20 @@ bounded like the formation model's channel slots (default: the spec's link capac
 into a full link is lost - and at most ``other_bound`` other messages (state of health, plain
 shutdown notices), where the oldest gives way.
 
+**More than two members.** A member's inbox is what every direction into it delivers, in sender
+order (the formation model's). A control message addressed to one member (``to``: a handover or
+delegating shutdown notice of an FR call about that peer) goes only on the direction to its
+addressee, as the formation model's channels carry it; every other message (state of health,
+plain shutdown notice, a broadcast handover) goes on every direction from its sender. With two
+members every message goes on the one direction to the other member, as before.
+
 **Observation.** To check the properties with exactly the meaning of
 :mod:`visors_logic.verify.properties` the world records, per member and tick, the FR call
 (``Runtime.responder.decide``: the statuses and the regime it saw) and the mode-machine firings
-(``Runtime.modes.fire``) by wrapping those two methods on the world's own ``Runtime`` instance;
-nothing in the runtime is changed.
+(``Runtime.modes.fire``) through the runtime's recording, on the world's own ``Runtime``
+instance; its ``step`` is wrapped there so that the several definition steps of one tick of a
+member of more than two (one per changed pair, ``Agent._tick_pairs``) are all recorded. Nothing
+in the runtime is changed.
 """
 from __future__ import annotations
 
@@ -41,6 +51,7 @@ from ..runtime.messages import Message, RoleSwitchCommand, ShutdownNotice, State
 from ..runtime.state import AgentState, GroundCommand, StepOutputs
 from ..runtime.step import Runtime
 from ..spec import ir
+from ..spec.observables import link_directions
 
 BEHAVIOURS = ("deliver", "drop", "delay", "duplicate", "reorder")
 DEFAULT_ROLE_BOUND = 2
@@ -54,7 +65,7 @@ def allowed_behaviours(link: ir.Link) -> tuple[str, ...]:
 
 
 class FuzzSetupError(ValueError):
-    """The spec cannot be fuzzed (e.g. it does not declare two spacecraft)."""
+    """The spec cannot be fuzzed (e.g. it declares fewer than two spacecraft)."""
 
 
 # ---------------------------------------------------------------- ground command names
@@ -157,23 +168,46 @@ class Recorder:
     """The FR calls and mode edges of one Runtime's steps (its instrumentation, switched on).
 
     ``decides``: [(arguments, Decision)]; ``fires``: [(arguments, (None, None, edge taken))]
-    with ``origin`` and ``trigger`` among the arguments."""
+    with ``origin`` and ``trigger`` among the arguments; ``steps``: the definition's steps run
+    (before, inputs, outputs). Each is collected over every ``Runtime.step`` call since
+    :meth:`clear` (a member of more than two makes one call per changed pair in a tick; the
+    runtime itself keeps only its last call's)."""
 
     def __init__(self, runtime: Runtime):
         self.runtime = runtime
         runtime.recording = True
+        self._decides: list = []
+        self._fires: list = []
+        self._steps: list = []
+        original = runtime.step
+
+        def step(state, inputs, sender=""):
+            # a quiet step returns before resetting the runtime's lists: start each call empty
+            runtime.recorded_decides, runtime.recorded_fires, runtime.recorded_steps = [], [], []
+            try:
+                return original(state, inputs, sender)
+            finally:
+                self._decides += runtime.recorded_decides
+                self._fires += runtime.recorded_fires
+                self._steps += runtime.recorded_steps
+
+        runtime.step = step  # type: ignore[method-assign]  # this world's own instance only
 
     @property
     def decides(self) -> list[tuple[dict, Any]]:
-        return self.runtime.recorded_decides
+        return self._decides
 
     @property
     def fires(self) -> list[tuple[dict, Any]]:
-        return [({"origin": origin, "trigger": t.trigger}, (None, None, t))
-                for origin, t in self.runtime.recorded_fires]
+        return [({"origin": origin, "trigger": t.trigger}, (None, None, t)) for origin, t in self._fires]
+
+    @property
+    def steps(self) -> list:
+        return self._steps
 
     def clear(self) -> None:
         self.runtime.recorded_decides, self.runtime.recorded_fires, self.runtime.recorded_steps = [], [], []
+        self._decides, self._fires, self._steps = [], [], []
 
 
 # ---------------------------------------------------------------- one tick of one member
@@ -207,6 +241,7 @@ class Observation:
     statuses: dict
     index: int = 0        # the member's position in the world (as the formation model numbers it)
     steps: list = field(default_factory=list)  # the definition's steps the tick ran: (before, inputs, out)
+    members: int = 2      # how many members the formation has
 
 
 class RuntimeCrash(Exception):
@@ -222,22 +257,32 @@ class RuntimeCrash(Exception):
 # ---------------------------------------------------------------- the world
 
 class World:
-    """Two agents of one spec over a faulty link, stepped at the FD rate."""
+    """The agents of one spec (every spacecraft it declares) over a faulty link, stepped at the
+    FD rate. ``links``: with two members keyed by sender (``links[x]``: from ``x`` to the
+    other), with more keyed by direction ``(sender, receiver)``; ``channels`` is always keyed by
+    direction, in the order of ``directions`` (:func:`~visors_logic.spec.observables.link_directions`)."""
 
     def __init__(self, spec: ir.Spec, *, role_bound: int | None = FROM_SPEC,
                  other_bound: int | None = DEFAULT_OTHER_BOUND, checker=None):
         if len(spec.spacecraft) < 2:
             raise FuzzSetupError(f"spec {spec.name!r} declares {len(spec.spacecraft)} spacecraft; "
-                                 "the formation fuzzer needs two")
+                                 "the formation fuzzer needs at least two")
         self.spec = spec
         self.runtime = Runtime(spec)
         self.recorder = Recorder(self.runtime)
-        self.ids: tuple[str, str] = (spec.spacecraft[0].id, spec.spacecraft[1].id)
+        self.ids: tuple[str, ...] = tuple(s.id for s in spec.spacecraft)
+        self.n = len(self.ids)
         self.agents = {x: Agent(self.runtime, x) for x in self.ids}
         if role_bound is FROM_SPEC:
             role_bound = spec.link.capacity
         self.behaviours = allowed_behaviours(spec.link)
-        self.links = {x: Link(role_bound, other_bound, spec.link) for x in self.ids}  # links[x]: from x
+        self.directions: tuple[tuple[str, str], ...] = tuple(
+            (self.ids[a], self.ids[b]) for a, b in link_directions(self.n))
+        self.remotes = {x: tuple(y for y in self.ids if y != x) for x in self.ids}
+        self.channels = {d: Link(role_bound, other_bound, spec.link) for d in self.directions}
+        # links[x]: from x (two members); links[(x, y)]: from x to y (more)
+        self.links: dict[Any, Link] = {x: self.channels[(x, self.other(x))] for x in self.ids} \
+            if self.n == 2 else dict(self.channels)
         self.role_bound, self.other_bound = role_bound, other_bound
         self.period = spec.fd_period_s
         self.step = 0
@@ -261,14 +306,21 @@ class World:
 
     # -- helpers
     def other(self, x: str) -> str:
+        """The other member of a two-member formation."""
+        if self.n != 2:
+            raise ValueError(f"a formation of {self.n} members has no single other member of {x!r}")
         return self.ids[1] if x == self.ids[0] else self.ids[0]
+
+    def link_key(self, sender: str, receiver: str) -> Any:
+        """The key of ``links`` for the direction from ``sender`` to ``receiver``."""
+        return sender if self.n == 2 else (sender, receiver)
 
     def state(self, x: str) -> AgentState:
         return self.agents[x].state
 
     def in_flight_role_messages(self) -> list[tuple[str, Message]]:
-        """(receiver, message) for every control message (see :func:`is_control`) on either link."""
-        return [(self.other(x), m) for x in self.ids for m in self.links[x].role_messages()]
+        """(receiver, message) for every control message (see :func:`is_control`) on any direction."""
+        return [(y, m) for (x, y) in self.directions for m in self.channels[(x, y)].role_messages()]
 
     def max_epoch(self) -> int:
         epochs = [self.state(x).epoch for x in self.ids]
@@ -293,21 +345,25 @@ class World:
     def queue_telemetry(self, x: str, channel: str, value) -> None:
         self.pending[x].telemetry[channel] = value
 
-    def set_link(self, sender: str, behaviour: str) -> None:
+    def set_link(self, key: Any, behaviour: str) -> None:
+        """The behaviour of one direction from now on: ``key`` is a direction (sender, receiver),
+        or a sender (every direction from it: with two members, the one to the other)."""
         if behaviour not in BEHAVIOURS:
             raise ValueError(f"unknown link behaviour {behaviour!r}")
         if behaviour not in self.behaviours:
             raise ValueError(f"link behaviour {behaviour!r} is not allowed by the spec's link "
                              f"(assumptions.yaml); allowed: {', '.join(self.behaviours)}")
-        self.links[sender].behaviour = behaviour
+        directions = [key] if isinstance(key, tuple) else [(key, y) for y in self.remotes[key]]
+        for d in directions:
+            self.channels[d].behaviour = behaviour
 
     # -- snapshots (the counterexample format of visors_logic.verify.trace). Each tick stores
     # only references (states and messages are immutable); dicts are built by trace().
     def _snapshot(self) -> tuple:
         states = tuple(self.state(x) for x in self.ids)
         cams = tuple(self.cams[x] for x in self.ids)
-        links = tuple((self.links[x].behaviour, tuple(self.links[x].role_messages()),
-                       len(self.links[x].items)) for x in self.ids)
+        links = tuple((link.behaviour, tuple(link.role_messages()), len(link.items))
+                      for link in (self.channels[d] for d in self.directions))
         return states, cams, links
 
     def _member_row(self, x: str, s: AgentState, cams: int) -> dict:
@@ -320,19 +376,25 @@ class World:
         states, cams, links = snapshot
         return {"step": step, "t": step * self.period,
                 "members": [self._member_row(x, s, c) for x, s, c in zip(self.ids, states, cams)],
-                "links": [{"from": x, "to": self.other(x), "behaviour": behaviour,
+                "links": [{"from": x, "to": y, "behaviour": behaviour,
                            "in_flight": [{"message": describe(m), "epoch": m.epoch} for m in roles],
                            "other_in_flight": total - len(roles)}
-                          for x, (behaviour, roles, total) in zip(self.ids, links)]}
+                          for (x, y), (behaviour, roles, total) in zip(self.directions, links)]}
 
     # -- the tick
     def tick(self) -> list:
-        """One FD cycle of both members; returns the property violations it produced."""
+        """One FD cycle of every member; returns the property violations it produced."""
         step = self.step
         t = step * self.period
         raw: list[Any] = [step, self._snapshot(), []]
-        inboxes = {self.other(x): tuple(self.links[x].transfer()) for x in self.ids}
-        link_in = {self.other(x): self.links[x].behaviour for x in self.ids}
+        got_by: dict[str, list] = {x: [] for x in self.ids}
+        for d in self.directions:  # sender order into each receiver
+            got_by[d[1]] += self.channels[d].transfer()
+        inboxes = {x: tuple(got_by[x]) for x in self.ids}
+        # the behaviour of the link towards x: a name (two members), {sender: name} (more)
+        link_in: dict[str, Any] = {y: self.channels[(x, y)].behaviour for x, y in self.directions} \
+            if self.n == 2 else {y: {x: self.channels[(x, y)].behaviour for x in self.remotes[y]}
+                                 for y in self.ids}
         observations = {}
         outs = {}
         for x in self.ids:
@@ -344,6 +406,7 @@ class World:
             agent = self.agents[x]
             before = agent.state
             statuses_before = agent.statuses
+            pairs_before = dict(agent.pair_statuses) if agent.pairs else {}
             waiting = self._undelivered[x]
             got = [m for m in inboxes[x] if is_control(m)]
             delivered = [k for k, q in enumerate(waiting) if any(q is m for m in got)]
@@ -354,7 +417,7 @@ class World:
                 out = agent.tick(t, writes or None, inboxes[x], (p.event,) if p.event else (),
                                  (p.ground,) if p.ground else (), p.bus_event, p.bus_warning)
             except Exception as exc:  # a runtime bug: report it with the trace so far
-                raw[2].append((x, p, writes, link_in[x], inboxes[x], StepOutputs(), {}, False, delivered))
+                raw[2].append((x, p, writes, link_in[x], inboxes[x], StepOutputs(), {}, False, delivered, ()))
                 self.steps.append(raw)
                 self.crashed = True
                 crash = RuntimeCrash(x, step, exc)
@@ -378,22 +441,35 @@ class World:
                         cams += 1
             self.cams[x] = cams
             statuses = agent.statuses
+            peers: tuple[str, ...] = ()
+            if agent.pairs:
+                # more than two: the pairs whose diagnosis FD handed over (one FR call each); the
+                # tick's diagnosis is the last of them (the last definition step's), else the first pair's
+                peers = tuple(r for r in agent.remotes if before.app_running
+                              and agent.pair_statuses[r] != pairs_before[r])
+                if peers:
+                    statuses = agent.pair_statuses[peers[-1]]
             # A quiet tick (same state object, no FR call, same CAM count) cannot violate a
             # property that held before: the checks below skip it.
             if not (agent.state is before and out.decision is None and cams == cams_before):
                 observations[x] = Observation(x, step, before, agent.state, p, inboxes[x], out, fr_call,
                                               list(self.recorder.fires), cams_before, cams, statuses,
-                                              self.ids.index(x), list(self.runtime.recorded_steps))
+                                              self.ids.index(x), list(self.recorder.steps), self.n)
             outs[x] = out
             # FD hands FR a diagnosis only when it differs from the previous one it handed over,
             # which is the previous tick's diagnosis (FD runs only while the app runs).
-            changed = before.app_running and statuses != statuses_before
-            raw[2].append((x, p, writes, link_in[x], inboxes[x], out, statuses, changed, delivered))
+            changed = bool(peers) if agent.pairs else before.app_running and statuses != statuses_before
+            raw[2].append((x, p, writes, link_in[x], inboxes[x], out, statuses, changed, delivered, peers))
         for x in self.ids:
             for m in outs[x].messages:
-                self.links[x].push(m)
-                if is_control(m):
-                    self._undelivered[self.other(x)].append(m)
+                control = is_control(m)
+                to = getattr(m, "to", "") if control else ""
+                for y in self.remotes[x]:
+                    if to and to != y:
+                        continue  # addressed to another member: only its direction carries it
+                    self.channels[(x, y)].push(m)
+                    if control:
+                        self._undelivered[y].append(m)
         self.pending = {x: Pending() for x in self.ids}
         self.step += 1
         self.ticks += 1
@@ -405,23 +481,33 @@ class World:
         return found
 
     def _input_row(self, x, p: Pending, writes, link_in, inbox, out, statuses, changed=False,
-                   delivered=()) -> dict:
+                   delivered=(), peers=()) -> dict:
         healthy = self.agents[x].fd.healthy
         d = out.decision
         entry = {"id": x, "ground": ground_name(p.ground) if p.ground else None,
                  "event": p.event, "bus_event": p.bus_event, "bus_warning": p.bus_warning,
                  "telemetry": dict(p.telemetry), "link_in": link_in,
-                 "received": [describe(m) for m in inbox if not isinstance(m, StateOfHealth)],
+                 "received": [self._named(m, m.sender + ":", "") for m in inbox if not isinstance(m, StateOfHealth)],
                  "received_soh": sum(isinstance(m, StateOfHealth) for m in inbox),
                  "unhealthy": sorted(k for k, v in statuses.items() if v != healthy.get(k)),
                  "fr": None if d is None else {"level": d.level, "rule": d.rule, "gated": d.gated,
                                                "role_response": d.role_response,
                                                "mode_response": d.mode_response},
-                 "sent": [describe(m) for m in out.messages if not isinstance(m, StateOfHealth)],
+                 "sent": [self._named(m, "", ">" + getattr(m, "to", "")) for m in out.messages
+                          if not isinstance(m, StateOfHealth)],
                  "diagnosis_changed": bool(changed), "delivered": list(delivered)}
         if p.ground is not None and p.ground.kind == "role":
             entry["ground_epoch"] = p.ground.epoch
+        if self.n > 2:
+            entry["peers"] = list(peers)  # the remotes of this tick's FR calls (changed pairs)
         return entry
+
+    def _named(self, m: Message, before: str, after: str) -> str:
+        """:func:`describe`, with more than two members also naming the sender (``before``) or
+        the addressee (``after``, when the message has one)."""
+        if self.n == 2:
+            return describe(m)
+        return before + describe(m) + (after if after != ">" else "")
 
     def telemetry_now(self, x: str) -> dict:
         """The channels of member ``x`` that differ from nominal now (what the fuzzer set)."""

@@ -10,13 +10,14 @@ Rules. Every input rule queues inputs for the next tick and then lets ``wait`` t
   radio current, planner failure, nav not converged, pointing error, collision risk from
   ``gnc_time_to_risk_s`` ...), or back to nominal; writes persist;
 * ``link(sender, behaviour)`` - the behaviour of one direction of the ISL from now on
-  (deliver, drop, delay, duplicate, reorder; :mod:`.harness`);
+  (deliver, drop, delay, duplicate, reorder; :mod:`.harness`); with more than two members the
+  rule picks a direction (sender, receiver), so one pair can lose contact while the others keep it;
 * ``gnc_event`` - ``orbit_reached``, ``campaign_complete``, ``cam_complete`` (and a variant's
   timers), mostly one that has an enabled edge now, sometimes any;
 * ``outage(member, what)`` - an autonomous bus event (bus fault, low battery, recharged), a
   bus-exit warning, or an FSW assert (momentary);
 * ``ground_command`` - one ground command of any kind to one member; ``ground_procedure`` -
-  the same kind of command to both members in one tick (take control, assign both roles with
+  the same kind of command to every member in one tick (take control, assign all roles with
   one epoch, start autonomy, a formation mode or bus command). Ground rules offer only commands
   the environment assumptions in force allow (:mod:`.assumptions`), judged on the state the
   command will meet and on the other commands of the same tick; with nothing allowed a ground
@@ -24,13 +25,20 @@ Rules. Every input rule queues inputs for the next tick and then lets ``wait`` t
   rarely by hypothesis.)
 
 The ``initialize`` rule starts the run at launch, or brings the formation up as the ground would
-(deploy, enter FRP, assign roles with a fresh epoch, commission, start autonomy, optionally a
-science campaign) through the same checked ticks, so a trace is complete from launch; and it
-picks ``hands_off`` runs, in which the ground never takes control, sets roles or cycles the bus
-(the run stays autonomous, where the fault logic is).
+(deploy, enter FRP, assign roles with a fresh epoch - ``max_active`` members active, the rest
+passive -, commission, start autonomy, optionally a science campaign) through the same
+checked ticks, so a trace is complete from launch; and it picks ``hands_off`` runs, in which
+the ground never takes control, sets roles or cycles the bus (the run stays autonomous, where
+the fault logic is).
+
+Faults are local: a telemetry fault is written to the member's own channels (with more than two
+members every pair's database gets it, as ``Agent`` writes it); what differs between the pairs
+of one member is what each remote's state of health says and whether its direction of the link
+delivers, which the ``link`` rule chooses per direction.
 """
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -179,8 +187,8 @@ def ground_options(world: World, kind: str, in_force: tuple[str, ...]) -> list[t
 
 
 def procedures(world: World, in_force: tuple[str, ...]) -> list[tuple[str, dict]]:
-    """Ground procedures: the same kind of command to both members in one tick, as operators
-    run them (take control, assign both roles with one epoch, start autonomy, a mode or bus
+    """Ground procedures: the same kind of command to every member in one tick, as operators
+    run them (take control, assign all roles with one epoch, start autonomy, a mode or bus
     command for the formation). Only those the assumptions in force allow."""
     spec, ids = world.spec, world.ids
     if any(world.pending[x].ground is not None for x in ids):
@@ -190,11 +198,10 @@ def procedures(world: World, in_force: tuple[str, ...]) -> list[tuple[str, dict]
     for trigger in regimes:
         out.append((f"regime {trigger}", {x: GroundCommand("regime", trigger) for x in ids}))
     top = world.max_epoch()
-    for r0 in spec.role_ids:
-        for r1 in spec.role_ids:
-            for e in range(max(0, top - 1), top + 2):
-                out.append((f"roles {r0}/{r1}@e{e}", {ids[0]: GroundCommand("role", r0, e),
-                                                      ids[1]: GroundCommand("role", r1, e)}))
+    for roles in itertools.product(spec.role_ids, repeat=len(ids)):
+        for e in range(max(0, top - 1), top + 2):
+            out.append((f"roles {'/'.join(roles)}@e{e}",
+                        {x: GroundCommand("role", r, e) for x, r in zip(ids, roles)}))
     for kind in ("mode", "bus"):
         for cmd in ground_candidates(world, kind, ids[0]):
             out.append((f"{kind} {cmd.name}", {x: cmd for x in ids}))
@@ -219,7 +226,7 @@ def queue_checked(world: World, x: str, cmd: GroundCommand, in_force: tuple[str,
 
 
 def _command_next_nominal_mode(world, in_force) -> bool:
-    """Ground-command both members along the first explicit command edge from their mode into a
+    """Ground-command every member along the first explicit command edge from their mode into a
     nominal mode (e.g. Preliminary Operations -> Standby); True if there was one."""
     spec, ids = world.spec, world.ids
     mode = world.state(ids[0]).mode
@@ -233,11 +240,13 @@ def _command_next_nominal_mode(world, in_force) -> bool:
     return True
 
 
-def bring_up(world: World, start: str, active: str, in_force: tuple[str, ...]) -> None:
-    """Reach the start situation through ordinary, assumption-respecting ticks."""
+def bring_up(world: World, start: str, active, in_force: tuple[str, ...]) -> None:
+    """Reach the start situation through ordinary, assumption-respecting ticks. ``active``: the
+    member (or members, as many as roles.yaml's max_active) the ground makes active."""
     if start == "launch":
         return
     spec, ids = world.spec, world.ids
+    actives = {active} if isinstance(active, str) else set(active)
     hosts = spec.bus.hosts_software
     # deploy: autonomous bus events until a command edge leads into FRP
     for _ in range(len(spec.bus.states)):
@@ -260,7 +269,7 @@ def bring_up(world: World, start: str, active: str, in_force: tuple[str, ...]) -
         return
     epoch = world.max_epoch() + 1
     for x in ids:
-        role = spec.maneuvering_role if x == active else spec.non_maneuvering_role
+        role = spec.maneuvering_role if x in actives else spec.non_maneuvering_role
         queue_checked(world, x, GroundCommand("role", role, epoch), in_force)
     _raise_first(world, world.tick())
     _command_next_nominal_mode(world, in_force)
@@ -285,10 +294,14 @@ def bring_up(world: World, start: str, active: str, in_force: tuple[str, ...]) -
 
 def make_machine(config: Config) -> type[RuleBasedStateMachine]:
     spec = config.spec
-    ids = (spec.spacecraft[0].id, spec.spacecraft[1].id)
+    ids = tuple(s.id for s in spec.spacecraft)
     members = st.sampled_from(ids)
+    # who the bring-up makes active: max_active members (two members: one of them, drawn as before)
+    k = spec.role_switch.max_active
+    actives = members if (len(ids), k) == (2, 1) else st.sampled_from(list(itertools.combinations(ids, k)))
     catalog = fault_catalog(spec)
     world0 = World(spec)
+    directions = world0.directions
     momentary = [f for f in catalog if f[0] in world0.momentary]
     lasting = [f for f in catalog if f[0] not in world0.momentary]
     events = gnc_events(spec)
@@ -311,7 +324,7 @@ def make_machine(config: Config) -> type[RuleBasedStateMachine]:
         # ``hands_off`` runs (a form of swarm testing): the ground sends only mode, power-on and
         # commissioning commands - it never takes control, sets roles or cycles the bus - so the
         # run stays in the autonomous regimes, where most of the fault logic is.
-        @initialize(start=st.sampled_from(STARTS), active=members, hands_off=st.booleans())
+        @initialize(start=st.sampled_from(STARTS), active=actives, hands_off=st.booleans())
         def start(self, start, active, hands_off):
             bring_up(self.world, start, active, in_force)
             self.hands_off = hands_off
@@ -338,11 +351,18 @@ def make_machine(config: Config) -> type[RuleBasedStateMachine]:
             def telemetry_clear(self, member, fault, wait):
                 self._telemetry(member, fault, False, wait)
 
-        # -- the link
-        @rule(sender=members, behaviour=st.sampled_from(allowed_behaviours(spec.link)), wait=WAIT)
-        def link(self, sender, behaviour, wait):
-            self.world.set_link(sender, behaviour)
-            self._ticks(wait)
+        # -- the link: one direction's behaviour (two members: the one from ``sender``)
+        if len(ids) == 2:
+            @rule(sender=members, behaviour=st.sampled_from(allowed_behaviours(spec.link)), wait=WAIT)
+            def link(self, sender, behaviour, wait):
+                self.world.set_link(sender, behaviour)
+                self._ticks(wait)
+        else:
+            @rule(direction=st.sampled_from(directions), behaviour=st.sampled_from(allowed_behaviours(spec.link)),
+                  wait=WAIT)
+            def link(self, direction, behaviour, wait):
+                self.world.set_link(direction, behaviour)
+                self._ticks(wait)
 
         # -- GNC events: mostly one that does something now (an enabled mode edge, or the timer
         # a holding period / auto-switch buffer waits for), sometimes any event at any time
@@ -388,7 +408,7 @@ def make_machine(config: Config) -> type[RuleBasedStateMachine]:
 
         @rule(data=st.data(), wait=WAIT)
         def ground_procedure(self, data, wait):
-            """The same kind of ground command to both members in one tick."""
+            """The same kind of ground command to every member in one tick."""
             self._procedure(data)
             self._ticks(wait)
 

@@ -109,7 +109,7 @@ def _power_cycles(ctx: Context, world) -> str | None:
 # ---------------------------------------------------------------- step properties: (ctx, obs) -> message
 
 def _idle_step(ctx: Context) -> tuple[dict, dict, dict]:
-    """A member that made no FR call in a step: the other member of a two-member frame."""
+    """A member that made no FR call in a step: every other member of the frame."""
     enc, ops = ctx.concrete.enc, ctx.concrete.ops
     decision = dict(enc._none_decision(), gated=ops.false)
     mode = ctx.spec.mode_ids[0]
@@ -122,8 +122,9 @@ def _idle_step(ctx: Context) -> tuple[dict, dict, dict]:
 def _prove_step(name: str):
     """prove's definition of the built-in step property ``name`` (verify.properties), evaluated
     on every step of the one step definition that this member's tick ran (the runtime records
-    them: state before, inputs, outputs, as the formation model names them), the other member
-    idle. The ghost CAM counter starts from the world's count for this member."""
+    them: state before, inputs, outputs, as the formation model names them; a member of more
+    than two runs one per changed pair), every other member idle. The ghost CAM counter starts
+    from the world's count for this member."""
 
     def check(ctx: Context, ob) -> str | None:
         from ..verify.properties import BY_NAME as PROVE
@@ -132,7 +133,7 @@ def _prove_step(name: str):
         me = ob.index
         for before, inp, out in ob.steps:
             state = dict(before, cams=before["cams"] + ob.cams_before)
-            rows = [idle, idle]
+            rows = [idle] * ob.members
             rows[me] = (state, inp, out)
             frame = _Frame([r[0] for r in rows], [r[1] for r in rows])
             if not step(ctx.concrete, frame, frame, [r[2] for r in rows]):
@@ -199,7 +200,8 @@ class Checker:
 
     def observe(self, snapshot: tuple) -> dict:
         """The observables of a world snapshot (:meth:`World._snapshot`): runtime states, ghost
-        CAM counters and the role messages in flight per direction."""
+        CAM counters and the role messages in flight per direction (in the order of
+        :func:`~visors_logic.spec.observables.link_directions`, as ``state_env`` reads them)."""
         from ..runtime.messages import RoleSwitchFlag
         states, cams, links = snapshot
         # States and messages are immutable and reused while unchanged, so identity is a key:
@@ -220,12 +222,13 @@ class Checker:
 
     def observe_inputs(self, world, entries) -> dict:
         """The step inputs of one tick's record (:meth:`World.tick`): each member's ground
-        command and the diagnosis FD handed over, named as in the formation model."""
+        command and the diagnosis FD handed over (with more than two members, that of the
+        tick's last FR call's pair), named as in the formation model."""
         from .harness import ground_name
         by = {e[0]: e for e in entries}
         inputs = []
         for x in world.ids:
-            _x, pending, _w, _l, _i, _o, statuses, _c, _d = by[x]
+            _x, pending, _w, _l, _i, _o, statuses, _c, _d, _p = by[x]
             cmd = pending.ground
             inputs.append({"ground": "none" if cmd is None else ground_name(cmd),
                            "event": pending.event or "none", "statuses": dict(statuses)})

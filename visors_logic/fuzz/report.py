@@ -5,7 +5,7 @@ counterexample (``kind: scenario``, ``initial``, ``replay``, ``expected_trace``,
 period), with ``source: fuzz``. Its ``replay`` items carry the fuzzer's inputs - ground command,
 GNC and bus events, bus warning, ``telemetry`` writes and ``link_in`` (the behaviour of the link
 towards that member; both persist until changed) - which :func:`visors_logic.fuzz.shrink.replay_scenario`
-re-runs through two Agents, and also what each step saw in a prove counterexample's words
+re-runs through the spec's Agents, and also what each step saw in a prove counterexample's words
 (``unhealthy``, ``diagnosis_changed``, ``delivered``), so the pure step function can replay it
 the way ``visors_logic.sim.replay`` replays a prove counterexample. A top-level ``link`` block
 holds the link bounds.
@@ -36,7 +36,11 @@ def _inputs_text(e: dict) -> str:
         parts.append("bus warning")
     if e.get("telemetry"):
         parts.append("tm " + ",".join(f"{k}={_v(v)}" for k, v in e["telemetry"].items()))
-    if e.get("link_changed"):
+    changed = e.get("link_changed")
+    if isinstance(changed, dict):  # more than two members: the directions into it that changed
+        if changed:
+            parts.append("link in: " + ",".join(f"{sender} {b}" for sender, b in changed.items()))
+    elif changed:
         parts.append(f"link in: {e['link_in']}")
     if e.get("received"):
         parts.append("rx " + ",".join(e["received"]))
@@ -53,6 +57,8 @@ def _inputs_text(e: dict) -> str:
             parts.append("FD: " + (",".join(e.get("unhealthy", [])) or "healthy"))
     elif e.get("diagnosis_changed"):
         parts.append("FD: " + (",".join(e.get("unhealthy", [])) or "healthy") + " (no FR call)")
+    if e.get("peers"):  # more than two members: the remotes the tick's FR calls were about
+        parts.append("peer " + ",".join(e["peers"]))
     if e.get("sent"):
         parts.append("tx " + ",".join(e["sent"]))
     return "; ".join(parts)
@@ -71,18 +77,27 @@ def _state(m: dict) -> tuple:
 
 
 def table(trace: dict, violation=None, max_quiet: int = 2) -> str:
-    """One line per member per step; runs of quiet steps (no input, no change) are folded."""
+    """One line per member per step; runs of quiet steps (no input, no change) are folded.
+    With more than two members a message in flight is named by its receiver (``e2>r2``), as in
+    prove's table (:func:`visors_logic.verify.trace.table_rows`), and so is a direction's
+    behaviour."""
     head = ("step", "member", "bus", "app", "mode", "role", "regime", "epoch", "cams", "in flight", "inputs")
     rows: list[tuple] = [head]
     steps = [dict(st) for st in trace["steps"]]
     failing = trace.get("failing_step")
-    behaviour: dict[str, str] = {}
+    behaviour: dict[Any, str] = {}
     for st in steps:  # the link behaviour persists: show it where it changes
         inputs = []
         for e in st.get("inputs", []):
             e = dict(e)
-            e["link_changed"] = e.get("link_in", "deliver") != behaviour.get(e["id"], "deliver")
-            behaviour[e["id"]] = e.get("link_in", "deliver")
+            link_in = e.get("link_in", "deliver")
+            if isinstance(link_in, dict):  # more than two members: {sender: behaviour}
+                e["link_changed"] = {sender: b for sender, b in link_in.items()
+                                     if b != behaviour.get((sender, e["id"]), "deliver")}
+                behaviour.update({(sender, e["id"]): b for sender, b in link_in.items()})
+            else:
+                e["link_changed"] = link_in != behaviour.get(e["id"], "deliver")
+                behaviour[e["id"]] = link_in
             inputs.append(e)
         st["inputs"] = inputs
 
@@ -107,11 +122,21 @@ def table(trace: dict, violation=None, max_quiet: int = 2) -> str:
                 continue
         st = steps[i]
         inputs_by_id = {e["id"]: e for e in st.get("inputs", [])}
-        for m, link in zip(st["members"], st["links"]):
+        many = len(st["members"]) > 2
+        for k, m in enumerate(st["members"]):
             e = inputs_by_id.get(m["id"])
-            flight = ",".join(f["message"].split("#")[0] + f"@e{f['epoch']}" for f in link["in_flight"]) or "-"
-            if link.get("behaviour", "deliver") != "deliver":
-                flight += f" [{link['behaviour']}]"
+            if not many:
+                link = st["links"][k]  # from member k to the other
+                flight = ",".join(f["message"].split("#")[0] + f"@e{f['epoch']}" for f in link["in_flight"]) or "-"
+                if link.get("behaviour", "deliver") != "deliver":
+                    flight += f" [{link['behaviour']}]"
+            else:
+                out = [lk for lk in st["links"] if lk["from"] == m["id"]]
+                flight = ",".join(f["message"].split("#")[0] + f"@e{f['epoch']}>{lk['to']}"
+                                  for lk in out for f in lk["in_flight"]) or "-"
+                odd = [f"{lk['behaviour']}>{lk['to']}" for lk in out if lk.get("behaviour", "deliver") != "deliver"]
+                if odd:
+                    flight += f" [{','.join(odd)}]"
             rows.append((str(st["step"]), m["id"], m["bus"], "up" if m["app_running"] else "down",
                          m["mode"], m["role"], m["regime"], str(m["epoch"]), str(m.get("cams", "")),
                          flight, _inputs_text(e) if e else ""))

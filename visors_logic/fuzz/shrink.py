@@ -1,4 +1,4 @@
-"""Input programs: what the fuzzer fed the two agents, tick by tick; replay and minimisation.
+"""Input programs: what the fuzzer fed the agents, tick by tick; replay and minimisation.
 
 A :class:`Program` is the list of inputs per tick (ground commands, GNC and bus events, bus
 warnings, telemetry writes, link behaviour changes). It is what a scenario's ``replay`` holds,
@@ -21,6 +21,8 @@ from .harness import DEFAULT_OTHER_BOUND, RuntimeCrash, World, ground_name, pars
 from .properties import NO_CRASH, Violation
 
 Item = tuple  # (kind, member, value): kind in ground|event|bus_event|warning|telemetry|link
+# A link item is about the direction towards ``member``: its value is the behaviour (two
+# members) or (sender, behaviour) (more than two).
 
 
 @dataclass
@@ -30,11 +32,16 @@ class Program:
     @staticmethod
     def from_world(world: World) -> Program:
         ticks: list[list[Item]] = []
-        behaviour = {x: "deliver" for x in world.ids}
+        behaviour: dict[Any, str] = {x: "deliver" for x in world.ids}
         for _, _, inputs in world.steps:
             items: list[Item] = []
             for x, p, _writes, link_in, *_ in inputs:
-                if link_in != behaviour[x]:
+                if isinstance(link_in, dict):  # more than two members: per sender
+                    for sender, b in link_in.items():
+                        if b != behaviour.get((sender, x), "deliver"):
+                            items.append(("link", x, (sender, b)))
+                            behaviour[(sender, x)] = b
+                elif link_in != behaviour[x]:
                     items.append(("link", x, link_in))
                     behaviour[x] = link_in
                 if p.ground is not None:
@@ -68,7 +75,10 @@ class Program:
                 elif kind == "telemetry":
                     e.setdefault("telemetry", {})[value[0]] = value[1]
                 elif kind == "link":
-                    e["link_in"] = value
+                    if isinstance(value, tuple):  # more than two members: {sender: behaviour}
+                        e.setdefault("link_in", {})[value[0]] = value[1]
+                    else:
+                        e["link_in"] = value
             out.extend(by_member.values())
         return out
 
@@ -80,8 +90,11 @@ class Program:
             while len(ticks) <= step:
                 ticks.append([])
             x = e["id"]
-            if e.get("link_in"):
-                ticks[step].append(("link", x, e["link_in"]))
+            link_in = e.get("link_in")
+            if isinstance(link_in, dict):
+                ticks[step].extend(("link", x, (str(sender), b)) for sender, b in link_in.items())
+            elif link_in:
+                ticks[step].append(("link", x, link_in))
             if e.get("ground"):
                 ticks[step].append(("ground", x, parse_ground(e["ground"], int(e.get("ground_epoch", 0)))))
             if e.get("event"):
@@ -128,7 +141,10 @@ def run(program: Program, make_world: Callable[[], World], in_force: tuple[str, 
             elif kind == "telemetry":
                 world.queue_telemetry(x, v[0], v[1])
             elif kind == "link":
-                world.set_link(world.other(x), v)
+                if isinstance(v, tuple):
+                    world.set_link((v[0], x), v[1])
+                else:
+                    world.set_link(world.other(x), v)
         try:
             found = world.tick()
         except RuntimeCrash as exc:
@@ -240,7 +256,8 @@ def replay_scenario(spec, scenario: dict, checker_props=None) -> tuple[World, Vi
     """Re-run a fuzz scenario (``source: fuzz``): returns the world and its first violation.
 
     ``replay`` entries are inputs at time ``t``; ``telemetry`` writes and ``link_in`` (the
-    behaviour of the link towards that member) persist until changed, as in the fuzzer, and the
+    behaviour of the link towards that member; with more than two members a map from sender
+    to behaviour) persist until changed, as in the fuzzer, and the
     FSW-assert channel returns to nominal one tick after it is raised.
     """
     from .properties import Checker, catalogue
