@@ -232,18 +232,20 @@ def test_a_false_property_is_found_violated(tmp_path, ident, always):
     assert all(f"  {x}  " in text for x in ("hub", "r1", "r2"))  # a row per member
 
 
-def test_without_no_roles_in_autonomy_two_become_active(tmp_path):
-    """The ground assumption that keeps roles out of autonomy is needed for N = 3 as for
+@pytest.mark.parametrize("spec_dir", [HUB3, HUB4], ids=lambda p: p.name)
+def test_without_no_roles_in_autonomy_one_too_many_become_active(tmp_path, spec_dir):
+    """The ground assumption that keeps roles out of autonomy is needed for N = 3, 4 as for
     N = 2: without it, a role command to a member still on the ground while another flies
-    autonomously makes two active (formation.at_most_max_active, max_active 1)."""
+    autonomously makes max_active + 1 active (formation.at_most_max_active)."""
     save = tmp_path / "cex.yaml"
+    spec = load_spec(spec_dir)
     opts = FuzzOptions(examples=200, steps=15, seed=0, only=["formation.at_most_max_active"],
                        drop=("ground.no_roles_in_autonomy",), shrink_seconds=4)
-    result = run_fuzz(load_spec(HUB3), opts)
+    result = run_fuzz(spec, opts)
     assert not result.passed and result.violation.property == "formation.at_most_max_active", to_text(result)
     steps = result.trace["steps"]
     k = result.trace["failing_step"]
-    assert sum(m["role"] == "active" for m in steps[k]["members"]) == 2
+    assert sum(m["role"] == "active" for m in steps[k]["members"]) == spec.role_switch.max_active + 1
     assert any(m["regime"] != "ground_controlled" for m in steps[k]["members"])
     before = steps[k - 1]
     assert any((e["ground"] or "").startswith("role__") for e in before["inputs"])
@@ -252,6 +254,6 @@ def test_without_no_roles_in_autonomy_two_become_active(tmp_path):
     from visors_logic.fuzz.shrink import replay_scenario
     doc = scenario(result)
     save.write_text(yaml.safe_dump(doc, sort_keys=False), encoding="utf-8")
-    world, violation = replay_scenario(load_spec(HUB3), yaml.safe_load(save.read_text()))
+    world, violation = replay_scenario(spec, yaml.safe_load(save.read_text()))
     assert violation is not None and violation.property == "formation.at_most_max_active"
     assert violation.step == doc["failing_step"]
