@@ -1,6 +1,7 @@
 """``visors-logic fuzz``: property-based testing of the running agents (not the Z3 model).
 
-Two :class:`visors_logic.Agent` s of one spec fly over a faulty simulated ISL; hypothesis's
+The :class:`visors_logic.Agent` s of one spec (one per spacecraft, two or more) fly over a
+faulty simulated ISL (one link per ordered pair); hypothesis's
 stateful testing generates telemetry faults, link behaviour, bus and GNC events and ground
 commands that respect the spec's environment assumptions, checks the named properties of
 :mod:`visors_logic.verify.properties` after every tick, and shrinks a failure to a short trace.
