@@ -160,17 +160,6 @@ def test_hub3_proves_the_bound_and_refutes_false_properties(tmp_path):
 
 
 @pytest.mark.slow
-def test_self_promotion_breaks_the_bound_with_three_members(tmp_path):
-    spec = _copy(tmp_path, HUB3)
-    _edit(spec / "roles.yaml", "  recv_switch: on_command", "  recv_switch: self_promote")
-    prover = Prover(load_spec(spec), Options(engines=(), assumption_checks=False, vacuity=False, bmc_depth=6))
-    [result] = prover.run(select(["formation.at_most_max_active"], prover.catalogue))
-    assert result.status == "violated", result
-    final = result.counterexample["steps"][-1]["members"]
-    assert sum(m["role"] == "active" for m in final) == 2
-
-
-@pytest.mark.slow
 def test_hub4_allows_two_active_and_no_more(tmp_path):
     spec = _with_properties(_copy(tmp_path, HUB4), [
         ("false.one_active_in_autonomy", "always", "formation.autonomous > 0 implies formation.active <= 1"),
@@ -260,11 +249,17 @@ def test_an_asymmetric_property_is_proved_or_refuted_alike(tmp_path, symmetry):
 
 
 @pytest.mark.slow
-def test_a_broadcast_handover_makes_two_active_with_three_members(tmp_path):
-    """A handover sent to every remote: two passive members that both accept it both promote
-    (principle 5 moves one role to one spacecraft). With two members it is the same protocol."""
+@pytest.mark.parametrize("old,new", [
+    # [FM] principle 5: a passive member promotes only on the active one's handover; one that
+    # promotes on its own table row while the remote has not demoted makes two active
+    ("  recv_switch: on_command", "  recv_switch: self_promote"),
+    # a handover sent to every remote: two passive members that both accept it both promote
+    # (principle 5 moves one role to one spacecraft); with two members it is the same protocol
+    ("  handover: addressed", "  handover: broadcast"),
+], ids=["self_promote", "broadcast"])
+def test_a_design_that_puts_two_roles_in_play_with_three_members(tmp_path, old, new):
     spec = _copy(tmp_path, HUB3)
-    _edit(spec / "roles.yaml", "  handover: addressed", "  handover: broadcast")
+    _edit(spec / "roles.yaml", old, new)
     prover = Prover(load_spec(spec), Options(engines=(), assumption_checks=False, vacuity=False, bmc_depth=6))
     [result] = prover.run(select(["formation.at_most_max_active"], prover.catalogue))
     assert result.status == "violated", result
