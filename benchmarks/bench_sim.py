@@ -6,14 +6,16 @@ plant and on the truth plant. Targets: ROE plant <= 1x the bare RK4, truth plant
 Ratios are of CPU time (time.process_time), each the best of ``--repeat`` interleaved runs, so
 other processes on a shared machine move them little (wall time is printed too).
 
-Where the time goes (24 h, ROE plant; measured 2026-12-21 on the 2-core CI-like box, see the
+Where the time goes (24 h, ROE plant; measured 2026-12-24 on the 2-core shared box, see the
 "by part" lines this prints): the agents tick 28 times in the whole day (the 1 Hz run: 172,802),
-so Agent.tick is ~0 %; what is left is the GNC the simulation flies for the agents:
-GNC-046's 24 h look-ahead (328 evaluations of a 2,881-point grid, ~35 %), the navigation
-Kalman filter (2,882 measurement updates, one a minute per member, ~25 %), the plant's
-queries for those measurements and the GNC models (~10 %), guidance re-plans and the event
-stepper's bookkeeping (~10 %). On the truth plant add the ECI RK4 (10 s nodes) and the
-osculating -> mean conversion of the nodes the filters measure (per chunk, vectorised), ~30 %.
+so Agent.tick is ~0 %; what is left is the GNC the simulation flies for the agents: the
+navigation Kalman filter (~2,400 measurement updates, one a minute per member, both members'
+in one batched numpy call per step: ~50 %), the plant's queries for those measurements and the
+GNC models (~8 %), guidance re-plans, GNC events and the event stepper's bookkeeping (~20 %);
+GNC-046's 24 h look-ahead (328 evaluations) is ~4 % since a closed-form clearance settles
+almost all of them without the 2,881-point grid (it was ~35 %). On the truth plant add the ECI
+RK4 (10 s nodes) and the osculating -> mean conversion of the nodes the filters measure (per
+chunk, vectorised), ~35 %.
 
 Run: .venv/bin/python benchmarks/bench_sim.py [--quick] [--repeat N]
 """
@@ -90,7 +92,9 @@ def by_part(spec, dynamics: str, duration: float) -> tuple[float, dict[str, floa
 
     for owner, name, label in (
             (G.CollisionRiskService, "evaluate", "GNC-046 evaluations"),
+            (G, "measure", "navigation measurement updates"),
             (G.Navigation, "update", "navigation measurement updates"),
+            (G.Navigation, "predict", "navigation predictions (GNC queries)"),
             (P.RoePlant, "mean_roe", "plant queries (measurements, models)"),
             (P.RoePlant, "model_at", "plant queries (measurements, models)"),
             (P.TruthPlant, "mean_roe", "plant queries (measurements, models)"),
