@@ -299,3 +299,21 @@ def test_three_agents_hand_the_role_to_one_healthy_member():
     assert roles == {"hub": "active", "r1": "passive", "r2": "passive"}
     assert agents["hub"].state.epoch == 5 and agents["r2"].state.epoch == 4
     assert {a.state.regime for a in agents.values()} >= {"autonomous_offnominal"}
+
+
+def test_handovers_from_two_senders_in_one_cycle_do_not_depend_on_their_order():
+    """With more than two members role messages of one cycle come from several senders in an
+    order no member controls; the member takes the freshest, whatever the order."""
+    from visors_logic.runtime.messages import RoleSwitchCommand
+    from visors_logic.runtime.state import StepInputs
+    from visors_logic.runtime.step import Runtime
+
+    spec = load_spec(HUB3)
+    rt = Runtime(spec)
+    r2 = rt.initial_state().evolve(bus=spec.bus.hosts_software, app_running=True, mode="science",
+                                   regime="autonomous_offnominal", commissioned=True, epoch=4)
+    older, newer = RoleSwitchCommand("hub", 5, to="r2"), RoleSwitchCommand("r1", 7, to="r2")
+    one, _ = rt.step(r2, StepInputs(_healthy(spec), inbox=(older, newer)), sender="r2")
+    other, _ = rt.step(r2, StepInputs(_healthy(spec), inbox=(newer, older)), sender="r2")
+    assert one == other
+    assert (one.role, one.epoch) == ("active", 7)

@@ -2,9 +2,10 @@
 
 :class:`MemberEncoding` is the only definition of what a member does in one step: (0) the
 pending demotion of ``demote_before_promote: false``, (1) the assert handler / bus warning and
-its shutdown notice, (2) bus transitions, (3) a ground command, (4) received role messages,
-(5) fault response (after a holding period, when the spec has one), (5b) the 2022 chief
-auto-switch, (6) a GNC event, and the outgoing role message. With :class:`~.ops.PyOps` it
+its shutdown notice, (2) bus transitions, (3) a ground command, (4) received role messages
+(with more than two members, the freshest handover), (5) fault response (after a holding
+period, when the spec has one), (5b) the 2022 chief auto-switch, (6) a GNC event, and the
+outgoing role message. With :class:`~.ops.PyOps` it
 computes the next state of concrete values: :class:`visors_logic.runtime.step.Runtime` is an
 adapter around exactly this code. With :class:`~.ops.Z3Ops` the same code yields the Z3 terms
 of the formation proofs.
@@ -115,6 +116,7 @@ class MemberEncoding:
         self.epochs = rs.epochs  # role messages carry and check an epoch
         self.self_promote = rs.recv_switch == "self_promote"
         self.demote_first = rs.demote_before_promote
+        self.many = len(spec.spacecraft) > 2  # role messages from several senders in one cycle
         self.hosts = spec.bus.hosts_software
         self.fr_regimes = list(facts.fr_regimes)
         self.offnominal_regimes = list(facts.offnominal_regimes)
@@ -481,8 +483,14 @@ class MemberEncoding:
         # 3. ground command
         s = self._ground(s, inp, up, statuses)
 
-        # 4. received role messages, in slot order: handovers, and (2022) role-switch flags
-        for valid, epoch, is_flag in inp["inbox"]:
+        # 4. received role messages, in slot order: handovers, and (2022) role-switch flags.
+        # With more than two members they may come from several senders in one cycle, in an
+        # order no member controls: the member takes the freshest handover (highest epoch), so
+        # the outcome does not depend on the arrival order (and the formation is symmetric).
+        inbox = inp["inbox"]
+        if self.many and len(inbox) > 1:
+            inbox = [self._freshest(inbox)]
+        for valid, epoch, is_flag in inbox:
             if ops.known_false(ops.and_(up, valid)):
                 continue
             fresh = ops.gt(epoch, s["epoch"]) if self.epochs else ops.true
@@ -558,6 +566,21 @@ class MemberEncoding:
                    "executed": exe, "stopping": stopping, "fr_regime": fr_regime,
                    "notice": (stopping, notice, notice_epoch), "sent": (sent, sent_epoch), "fr_args": fr_args,
                    "mode_before_fr": mode_before_fr, "mode_after_fr": mode_after_fr}
+
+    def _freshest(self, inbox):
+        """The delivered handover with the highest epoch, as one inbox slot (more than two
+        members: there are no role-switch flags then, ``check`` refuses the auto-switch). Of
+        handovers with equal epochs any is the same: the first accepted makes the rest stale."""
+        ops = self.ops
+        best_valid, best_epoch = ops.false, ops.int(0)
+        for valid, epoch, is_flag in inbox:
+            v = ops.and_(valid, ops.not_(is_flag))
+            if ops.known_false(v):
+                continue
+            take = ops.and_(v, ops.or_(ops.not_(best_valid), ops.gt(epoch, best_epoch)))
+            best_epoch = ops.ite(take, epoch, best_epoch)
+            best_valid = ops.or_(best_valid, v)
+        return (best_valid, best_epoch, ops.false)
 
     def _count_escape(self, s: State, before) -> State:
         """Ghost counter of autonomous CAMs: every entry into Escape that no ground command
