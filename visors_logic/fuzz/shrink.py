@@ -143,8 +143,11 @@ def run(program: Program, make_world: Callable[[], World], in_force: tuple[str, 
             elif kind == "link":
                 if isinstance(v, tuple):
                     world.set_link((v[0], x), v[1])
-                else:
+                elif world.n == 2:
                     world.set_link(world.other(x), v)
+                else:  # one behaviour for every direction towards x
+                    for sender in world.remotes[x]:
+                        world.set_link((sender, x), v)
         try:
             found = world.tick()
         except RuntimeCrash as exc:
