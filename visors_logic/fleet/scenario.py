@@ -30,8 +30,15 @@ Keys (all but ``kind``, ``name``, ``duration_s``, ``spacecraft`` optional)::
     filter: {noise_n: 20.0e-6}
     faults: [{member: 3, at_s: 600, what: no_correction | stuck_thrusters}]
     monitor: {factor: 1.5, grace_s: 600, persistence_s: 120, window: 10}
+    response: none | exclude               # exclude: an observer drops a member its monitor flags
     expect: {max_rms_formation_error_m: 1.0, max_mean_fuel_m_s: 0.05, max_centre_spread_m: 0.5,
-             faults_detected_within_s: 3600, no_false_alarms: true, formation_breaks: false}
+             faults_detected_within_s: 3600, no_false_alarms: true, formation_breaks: false,
+             no_false_exclusions: true, max_rms_healthy_error_m: 1.0}
+
+``response: exclude`` (see :mod:`.sim`) makes ``formation_breaks`` read the centre cost over
+the members each observer still uses; ``no_false_exclusions`` (no healthy observer excluded a
+healthy member) needs it. ``max_rms_healthy_error_m``: the RMS over the members without a
+fault of their true error from their own centralised centre.
 """
 from __future__ import annotations
 
@@ -96,10 +103,12 @@ SCHEMA: dict[str, Any] = {
         "monitor": {"type": "object", "additionalProperties": False, "properties": {
             "factor": _pos, "grace_s": _nonneg, "persistence_s": _nonneg,
             "window": {"type": "integer", "minimum": 1, "maximum": 1000}}},
+        "response": {"enum": ["none", "exclude"]},
         "expect": {"type": "object", "additionalProperties": False, "properties": {
             "max_rms_formation_error_m": _pos, "max_mean_fuel_m_s": _pos, "max_centre_spread_m": _pos,
             "faults_detected_within_s": _pos, "no_false_alarms": {"type": "boolean"},
-            "formation_breaks": {"type": "boolean"}}},
+            "formation_breaks": {"type": "boolean"}, "no_false_exclusions": {"type": "boolean"},
+            "max_rms_healthy_error_m": _pos}},
     },
 }
 
@@ -229,6 +238,11 @@ def load(path: str | Path) -> FleetScenario:
         out.append(Diagnostic(aff_.at("period_s") if "period_s" in aff_ else data.at("tick_s"),
                               f"the AFF period {aff_period} s is not a whole number of ticks of {tick} s",
                               "make aff.period_s a multiple of tick_s"))
+    response = data.get("response", "none")
+    exp_ = _sub(data, "expect")
+    if "no_false_exclusions" in exp_ and response != "exclude":
+        out.append(Diagnostic(exp_.at("no_false_exclusions"), "no_false_exclusions needs a response that excludes",
+                              "add 'response: exclude', or remove the expectation"))
     if out:
         raise ScenarioError(out)
     bias = data.get("bias_n", [20e-6, 25e-6])
@@ -249,6 +263,7 @@ def load(path: str | Path) -> FleetScenario:
         monitor=MonitorConfig(factor=float(mon.get("factor", 1.5)), grace_s=float(mon.get("grace_s", 600.0)),
                               persistence_s=float(mon.get("persistence_s", 120.0)),
                               window=int(mon.get("window", 10))),
+        response=response,
         seed=int(data.get("seed", 1)), name=data["name"])
     return FleetScenario(data["name"], str(path), cfg, dict(data.get("expect", {}) or {}),
                          data.get("description", ""))
@@ -283,6 +298,17 @@ def evaluate(sc: FleetScenario, result: FleetResult) -> list[tuple[str, bool, st
     if exp.get("no_false_alarms"):
         checks.append(("no_false_alarms", s["false_alarms"] == 0,
                        f"{s['false_alarms']} healthy member(s) flagged"))
+    if "no_false_exclusions" in exp:
+        v = s.get("false_exclusions", 0)
+        checks.append(("no_false_exclusions", (v == 0) == exp["no_false_exclusions"],
+                       f"{v} healthy member(s) excluded by a healthy observer"))
+    if "max_rms_healthy_error_m" in exp:
+        h = result.healthy()
+        v = float(np.sqrt(np.mean(result.healthy_err[:, h] ** 2))) if result.healthy_err is not None and h.any() \
+            else float("nan")
+        checks.append(("max_rms_healthy_error_m", v <= exp["max_rms_healthy_error_m"],
+                       f"RMS error of the healthy members from their centre {v:.3f} m "
+                       f"(limit {exp['max_rms_healthy_error_m']} m)"))
     if "formation_breaks" in exp:
         broke = s["formation_break_s"] == s["formation_break_s"]
         checks.append(("formation_breaks", broke == exp["formation_breaks"],

@@ -33,6 +33,17 @@ Faults (item 5 of issue 12): ``no_correction`` (the member stops
 maneuvering and broadcasts no maneuver, still transmitting its AFF signal) and
 ``stuck_thrusters`` (it still plans and broadcasts maneuvers that do not happen).
 
+Response (``response``; issue 12 item 5, the half after detection): ``none`` (the default; the
+monitor only reports) or ``exclude``: when observer i's :class:`.monitor.CorrectionMonitor`
+flags remote j (either alarm, after its persistence), i drops j from its virtual centre for
+the rest of the run (sticky): j's weight in Eqs. 13-20 is removed (the centre's ``mask``), so
+the centre and Eq. 13's cost are over the remaining members, and i's controller authority
+(:func:`.centre.own_authority`) is recomputed for the members it now uses. i keeps measuring
+j on its schedule: the filter's state still holds j (its estimate is what collision
+awareness and the monitor read), the schedule is optimised once on the reference geometry,
+and dropping j would change the measurement sequence of the healthy remotes mid-run. An
+exclusion that would leave an observer with no remote in its centre is not made.
+
 The simulation is deterministic for a seed; every number is in SI units.
 """
 from __future__ import annotations
@@ -95,6 +106,7 @@ class FleetConfig:
     crtbp_order: int = DEFAULT_ORDER
     faults: list[Fault] = field(default_factory=list)
     monitor: MonitorConfig = field(default_factory=MonitorConfig)
+    response: str = "none"  # | exclude: an observer drops a flagged remote from its centre (sticky)
     seed: int = 1
     name: str = "fleet"
 
@@ -138,6 +150,15 @@ class FleetResult:
     # (epochs,) max_i |local centre i - the true centralised centre| (inertial; the unweighted
     # mean of Ref. 13, which every local centre should equal for W_i = I, [AFF] Section III.A)
     centre_err: np.ndarray
+    # (N, N) when observer i excluded member j from its centre (nan: never; response: exclude)
+    excluded_at: np.ndarray | None = None
+    # (epochs, N) |x_j - r_j - c_h|, c_h the true centralised centre of the members without a
+    # fault in ``config.faults`` (the formation the healthy members can keep)
+    healthy_err: np.ndarray | None = None
+
+    def healthy(self) -> np.ndarray:
+        faulty = {f.member for f in self.config.faults}
+        return np.array([m not in faulty for m in range(self.config.n)])
 
     def rms_formation_error(self, settle_s: float = 0.0) -> float:
         keep = self.t >= settle_s
@@ -170,7 +191,15 @@ class FleetResult:
                                     and not math.isnan(self.monitor.first_alarm(j, healthy)))),
             "formation_break_s": _nanmin(self.monitor.break_first[healthy]),
             "filter_updates": self.filter_updates,
+            **(self._response_summary(healthy) if c.response != "none" else {}),
         }
+
+    def _response_summary(self, healthy: np.ndarray) -> dict:
+        ex = self.excluded_at if self.excluded_at is not None else np.full((self.config.n,) * 2, np.nan)
+        pairs = [(int(i), int(j)) for i, j in zip(*np.nonzero(~np.isnan(ex)))]
+        return {"response": self.config.response,
+                "exclusions": [{"observer": i, "member": j, "at_s": float(ex[i, j])} for i, j in pairs],
+                "false_exclusions": sum(1 for i, j in pairs if healthy[i] and healthy[j])}
 
 
 def _nanmin(x: np.ndarray) -> float:
@@ -283,7 +312,14 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
     hist = np.zeros((ticks_per_aff, n, dim))
     fuel = np.zeros(n)
     rec_t, rec_err, rec_est, rec_spread, rec_cost = [], [], [], [], []
-    rec_loc, rec_cerr = [], []
+    rec_loc, rec_cerr, rec_herr = [], [], []
+    exclude = cfg.response == "exclude"
+    if cfg.response not in ("none", "exclude"):
+        raise ValueError(f"unknown response {cfg.response!r} (none | exclude)")
+    excluded_at = np.full((n, n), np.nan)  # observer i excluded member j at (nan: not)
+    base_mask = np.ones((n, n_remote), dtype=bool) if mask is None else mask.copy()
+    use = np.ones((n, n_remote))  # the remotes in each member's Eq. 13 cost
+    healthy = np.array([m not in {f.member for f in cfg.faults} for m in range(n)])
     updates = 0
     truth_wall = 0.0
     epoch = 0
@@ -342,8 +378,24 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
         xs = x.reshape(n, n_remote, s)
         rerr = (xc[:, None, :] - (xs - r_remote))[:, :, :dim]  # e_ji (Eq. 15)
         eloc = e[:, :dim]
-        costs = (eloc * eloc).sum(axis=1) + (rerr * rerr).sum(axis=(1, 2))  # Eq. 13, unweighted
+        if exclude:
+            costs = (eloc * eloc).sum(axis=1) + ((rerr * rerr).sum(axis=2) * use).sum(axis=1)
+        else:
+            costs = (eloc * eloc).sum(axis=1) + (rerr * rerr).sum(axis=(1, 2))  # Eq. 13, unweighted
         mon.observe(te, others, rerr, costs, targets_k, nis_k)
+        if exclude:
+            still = np.isnan(excluded_at[rows[:, None], others])  # (N, N-1): not yet excluded
+            flagged = (mon.div_alarm | mon.nis_alarm)[rows[:, None], others] & still
+            if flagged.any():
+                new_mask = base_mask & still & ~flagged
+                for obs in np.flatnonzero(flagged.any(axis=1)):
+                    if new_mask[obs].any():  # never exclude an observer's last remote
+                        excluded_at[obs, others[obs][flagged[obs]]] = te
+                keep = np.isnan(excluded_at[rows[:, None], others])
+                mask = base_mask & keep
+                use = keep.astype(float)
+                n_used = mask.sum(axis=1)
+                ctrl.authority = own_authority(cfg.weighting, q_of, n_used, n_remote)
         centres = pos + xc[:, :dim]
         est = np.sqrt(np.mean((xs[:, :, :dim] - (pos[others] - pos[:, None, :])) ** 2, axis=(1, 2)))
         c_true = (pos - refs_p).mean(axis=0)
@@ -358,10 +410,13 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
         xc_true = local_centres(x_true, bank.Y, r_local, r_remote, cfg.weighting, q_of, mask)
         rec_loc.append(np.linalg.norm((xc_true + r_local)[:, :dim], axis=1))
         rec_cerr.append(float(np.linalg.norm(centres - c_true, axis=1).max()))
+        c_h = (pos - refs_p)[healthy].mean(axis=0) if healthy.any() else c_true
+        rec_herr.append(np.linalg.norm(pos - refs_p - c_h, axis=1))
         epoch += 1
         if progress is not None and epoch % 100 == 0:
             progress(te / cfg.duration_s)
     del origin_r
     return FleetResult(cfg, np.array(rec_t), np.array(rec_err), np.array(rec_est), np.array(rec_spread),
                        np.array(rec_cost), fuel, ctrl.firings.copy(), mon, schedules, updates,
-                       time.perf_counter() - wall0, truth_wall, np.array(rec_loc), np.array(rec_cerr))
+                       time.perf_counter() - wall0, truth_wall, np.array(rec_loc), np.array(rec_cerr),
+                       excluded_at, np.array(rec_herr))
