@@ -40,8 +40,10 @@ spec/visors/monitors.yaml, here one per remote member, and ``formation_cost_m2``
 monitor ``{channel: remote_maneuver_execution_ok, compare: "==", value: false,
 persistence_s: 0}`` diagnoses ``maneuver_execution_remote`` for that member exactly as the
 two-member spec does, and its FR (role reassignment, exclusion: an N-member spec is issue 12
-items 1-2) acts on it. The persistence is applied here, as the remote's own status is in the
-two-member spec (principle 1: the monitor applies its persistence before reporting).
+items 1-2) acts on it. In the fleet loop itself, ``response: exclude`` (:mod:`.sim`) is that
+FR: an observer drops a flagged member from its virtual centre for the rest of the run. The
+persistence is applied here, as the remote's own status is in the two-member spec (principle
+1: the monitor applies its persistence before reporting).
 """
 from __future__ import annotations
 
