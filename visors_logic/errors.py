@@ -157,11 +157,11 @@ class MissingDependency(UsageError):
 class UnsupportedFormation(UsageError):
     """The command works on two-spacecraft formations and the spec declares more.
 
-    Common causes: ``fuzz``, ``sim``, ``campaign``, ``falsify`` or ``prove --cross-check spin``
-    on a spec whose mission.yaml lists three or more spacecraft (spec/hub3, spec/hub4). These
-    run two agents over one inter-satellite link. Remedy: ``check``, ``prove``, ``decide``,
-    ``generate`` and ``report`` take any number of members; ``visors-logic fleet`` simulates
-    large formations (seed 002).
+    Common causes: ``sim``, ``campaign``, ``falsify``, the promela backend or ``prove
+    --cross-check spin`` on a spec whose mission.yaml lists three or more spacecraft
+    (spec/hub3, spec/hub4). These run two agents over one inter-satellite link. Remedy:
+    ``check``, ``prove``, ``decide``, ``generate``, ``report`` and ``fuzz`` take any number of
+    members; ``visors-logic fleet`` simulates large formations (seed 002).
     """
 
 
@@ -171,8 +171,8 @@ def require_pair(spec, command: str) -> None:
     if n != 2:
         raise UnsupportedFormation(
             f"{command} runs two spacecraft over one link; spec {spec.name!r} has {n} "
-            f"({', '.join(s.id for s in spec.spacecraft)}). check, prove, decide, generate and "
-            "report take any number of members")
+            f"({', '.join(s.id for s in spec.spacecraft)}). check, prove, decide, generate, "
+            "report and fuzz take any number of members")
 
 
 def require(module: str, extra: str):
