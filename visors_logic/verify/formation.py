@@ -13,8 +13,10 @@ remote, its *peer* of that step, whose statuses fill the table's ``*_remote`` in
 role message the call sends (a handover, or a delegating shutdown notice) is addressed to that
 peer alone. The model lets the environment choose the peer each step (``peer``, an index into
 the member's remotes in mission order), as it chooses the diagnosis, so every way of visiting
-the pairs is covered. A member's inbox is what reaches it on every direction into it, in
-sender order. Principle 5 then holds per message: a handover moves the one role it carries
+the pairs is covered. A member's inbox is what reaches it on every direction into it; of the
+handovers in it the member takes the freshest (semantics/member.py), so the arrival order across
+senders does not matter and the model is symmetric in its members. Principle 5 then holds per
+message: a handover moves the one role it carries
 from its sender (demoted first) to its addressee, so at most ``max_active`` (roles.yaml) roles
 exist outside the ground regime.
 
@@ -116,7 +118,7 @@ class FormationModel:
         sender and receiver for more."""
         if self.n == 2:
             return [str(x) for x, _ in self.directions]
-        return [f"{x}{y}" for x, y in self.directions]
+        return [f"{x}to{y}" for x, y in self.directions]  # unambiguous for any N (1to11, 11to1)
 
     def into(self, y: int) -> list[int]:
         """The directions into member ``y``, in sender order."""

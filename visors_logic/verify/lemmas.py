@@ -67,7 +67,8 @@ def orbit_key(name: str) -> str | None:
     for prefix in ("m", "ch"):
         if name.startswith(prefix):
             head, dot, rest = name[len(prefix):].partition(".")
-            if dot and head.isdigit():
+            x, _, y = head.partition("to")  # a channel of more than two members: <x>to<y>
+            if dot and x.isdigit() and (not y or (prefix == "ch" and y.isdigit())):
                 return f"{prefix}*.{rest}"
     return None
 
