@@ -3,16 +3,32 @@ from __future__ import annotations
 
 import ctypes
 import importlib.util
+import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
+import pytest
+
 from visors_logic.codegen.model import ACTIONS, LEVELS, MODE_RESPONSES, ROLE_RESPONSES, Model
 
 # The flags issue 13 asks of flight-grade C; every compile of the generated C in the tests uses them.
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wconversion", "-Wshadow"]
+
+
+def need_tool(name: str, install: str, where: str | None = None) -> str:
+    """The path of tool ``name`` (or of ``where``/name), else a skip - a failure under CI, which
+    installs it - saying how to install it (``install``)."""
+    found = shutil.which(name) or (str(Path(where) / name) if where and (Path(where) / name).is_file() else None)
+    if found is None:
+        reason = f"{name} is not installed ({install})"
+        if os.environ.get("CI"):
+            pytest.fail(reason)
+        pytest.skip(reason)
+    return found
 
 
 def import_file(path: Path, name: str):

@@ -26,7 +26,7 @@ from visors_logic.codegen.model import Model
 from visors_logic.runtime.response import FaultResponder
 
 from . import cases
-from .helpers import STRICT, CLib
+from .helpers import STRICT, CLib, need_tool
 
 # MISRA C:2012 advisory rules whose findings the generated C keeps (documented in c99's
 # docstring and the README). Every other finding - any required or mandatory rule, or another
@@ -35,13 +35,7 @@ ADVISORY_KEPT = {"2.4", "2.5", "8.7"}
 
 
 def _need(tool: str) -> str:
-    found = shutil.which(tool)
-    if found is None:
-        reason = f"{tool} is not installed (apt-get install {tool}; .ci/run installs it)"
-        if os.environ.get("CI"):
-            pytest.fail(reason)
-        pytest.skip(reason)
-    return found
+    return need_tool(tool, f"apt-get install {tool}; .ci/run installs it")
 
 
 def _strip(d: dict) -> dict:

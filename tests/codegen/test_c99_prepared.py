@@ -13,7 +13,6 @@ from __future__ import annotations
 import ctypes
 import dataclasses
 import os
-import shutil
 import subprocess
 from pathlib import Path
 
@@ -24,7 +23,7 @@ from visors_logic.codegen.model import CodegenError, Model
 from visors_logic.runtime.response import FaultResponder
 
 from . import cases
-from .helpers import CDecision, CLib, compile_c
+from .helpers import CDecision, CLib, compile_c, need_tool
 
 _SHIM = r"""
 #include "visors_logic.h"
@@ -322,13 +321,7 @@ int main(void)
 
 
 def _need(tool: str) -> str:
-    found = shutil.which(tool)
-    if found is None:
-        reason = f"{tool} is not installed (apt-get install {tool}; .ci/run installs it)"
-        if os.environ.get("CI"):
-            pytest.fail(reason)
-        pytest.skip(reason)
-    return found
+    return need_tool(tool, f"apt-get install {tool}; .ci/run installs it")
 
 
 def _c_text(text: str, model: Model) -> str:

@@ -12,9 +12,7 @@ except under CI (``CI`` set), where a missing tool is a failure.
 from __future__ import annotations
 
 import json
-import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -24,17 +22,13 @@ import pytest
 from visors_logic.cli import main
 from visors_logic.codegen import c99, fprime
 
+from .helpers import need_tool
+
 _BIN = Path(sys.executable).parent
 
 
 def _tool(name: str) -> str:
-    found = shutil.which(name) or (str(_BIN / name) if (_BIN / name).is_file() else None)
-    if found is None:
-        reason = f"{name} is not installed (pip install -e '.[fprime]' installs the F Prime tools)"
-        if os.environ.get("CI"):
-            pytest.fail(reason)
-        pytest.skip(reason)
-    return found
+    return need_tool(name, "pip install -e '.[fprime]' installs the F Prime tools", str(_BIN))
 
 
 def _run(cmd: list[str], cwd: Path) -> subprocess.CompletedProcess:

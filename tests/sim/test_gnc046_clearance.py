@@ -31,23 +31,6 @@ def _model(j2: bool = True, rate: float = RATE, e: float = 1e-3, argp: float = 1
     return RelativeOrbitModel(chief, j2=j2, da_rate_per_s=rate)
 
 
-def _grid_time_to_risk(model, roe, cov, growth, c: G.RiskConfig, q_rn: float):
-    """time_to_risk's grid search alone (what it computed before the shortcut)."""
-    tau = np.arange(0.0, c.horizon_s + c.grid_s, c.grid_s)
-    sep, sigma = rn_margin(model, roe, cov, tau)
-    if q_rn:
-        sigma = np.sqrt(sigma * sigma + q_rn * tau)
-    margin = sep - c.n_sigma * (sigma + growth * tau)
-    below = np.flatnonzero(margin < c.threshold_m)
-    if below.size == 0:
-        return None
-    k = int(below[0])
-    if k == 0:
-        return 0.0
-    m0, m1 = margin[k - 1], margin[k]
-    return float(tau[k - 1] + (m0 - c.threshold_m) / (m0 - m1) * c.grid_s)
-
-
 def _state(sep_e, sep_i, ang_e, ang_i, da_m, dl_m):
     return np.array([da_m, dl_m, sep_e * math.cos(ang_e), sep_e * math.sin(ang_e),
                      sep_i * math.cos(ang_i), sep_i * math.sin(ang_i)]) / A_600_M
@@ -70,7 +53,7 @@ def test_time_to_risk_is_the_grid_search_answer(state, sig, seed, q, growth, j2,
     model = _model(j2=j2, u0=u0)
     roe, cov = _state(*state), _cov(sig, seed)
     c = G.RiskConfig()
-    expect = _grid_time_to_risk(model, roe, cov, growth, c, q)
+    expect = G.grid_time_to_risk(model, roe, cov, growth, c, q)
     assert G.time_to_risk(model, roe, cov, growth, c, q) == expect
     if rn_margin_clear(model, roe, cov, np.arange(0.0, c.horizon_s + c.grid_s, c.grid_s), c.threshold_m,
                        c.n_sigma, q, growth):

@@ -369,12 +369,7 @@ class _Writer:
            f"}} {p}decision_t;", "",
            "/* The FR tables (F Prime parameters of the fault response component). */",
            "typedef struct {",
-           f"    uint8_t order[3];             /* {P}LEVEL_*, highest first */",
-           f"    uint8_t gate;                 /* {P}GATE_* */",
-           f"    uint8_t l3_status;            /* {P}STATUS_* */",
-           f"    uint8_t l3_if_active;         /* {P}MODE_RESPONSE_* */",
-           "    uint8_t l3_if_passive;",
-           "    int32_t l3_priority;",
+           *self.fr_head_fields(),
            "    uint8_t l1_n_rules;",
            "    uint8_t l1_power_cycle_limit;",
            "    int32_t l1_priority;",
@@ -596,6 +591,16 @@ class _Writer:
             "    }",
             "    return ok;", "}", ""]
 
+    def fr_head_fields(self) -> list[str]:
+        """The first fields of the FR tables and of their prepared form (the same layout)."""
+        P = self.P
+        return [f"    uint8_t order[3];             /* {P}LEVEL_*, highest first */",
+                f"    uint8_t gate;                 /* {P}GATE_* */",
+                f"    uint8_t l3_status;            /* {P}STATUS_* */",
+                f"    uint8_t l3_if_active;         /* {P}MODE_RESPONSE_* */",
+                "    uint8_t l3_if_passive;",
+                "    int32_t l3_priority;"]
+
     # -- prepared FR tables (fr_prepare / fr_decide_prepared)
     @property
     def status_words(self) -> int:
@@ -613,12 +618,7 @@ class _Writer:
             " * never apply are left out, and each L2 row is two sets of statuses: care (the inputs",
             " * whose cell is 0 or 1) and value (those whose cell is 1). Unused entries are 0. */",
             "typedef struct {",
-            f"    uint8_t order[3];             /* {P}LEVEL_*, highest first */",
-            f"    uint8_t gate;                 /* {P}GATE_* */",
-            f"    uint8_t l3_status;            /* {P}STATUS_* */",
-            f"    uint8_t l3_if_active;         /* {P}MODE_RESPONSE_* */",
-            "    uint8_t l3_if_passive;",
-            "    int32_t l3_priority;",
+            *self.fr_head_fields(),
             "    uint8_t l1_n_rules;           /* the rules that can apply, in table order */",
             "    uint8_t l1_power_cycle_limit;",
             "    int32_t l1_priority;",

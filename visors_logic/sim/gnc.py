@@ -358,6 +358,14 @@ def time_to_risk(model: RelativeOrbitModel, roe: np.ndarray, cov: np.ndarray, gr
     tau = np.arange(0.0, c.horizon_s + c.grid_s, c.grid_s)
     if rn_margin_clear(model, roe, cov, tau, c.threshold_m, c.n_sigma, q_rn_m2_s, growth_m_per_s):
         return None  # a lower bound of the margin clears the threshold on the whole grid
+    return grid_time_to_risk(model, roe, cov, growth_m_per_s, c, q_rn_m2_s)
+
+
+def grid_time_to_risk(model: RelativeOrbitModel, roe: np.ndarray, cov: np.ndarray, growth_m_per_s: float,
+                      c: RiskConfig, q_rn_m2_s: float = 0.0) -> float | None:
+    """:func:`time_to_risk` by the grid alone (every ``grid_s`` over the horizon, the crossing
+    interpolated linearly): what the clearance shortcut must agree with."""
+    tau = np.arange(0.0, c.horizon_s + c.grid_s, c.grid_s)
     sep, sigma = rn_margin(model, roe, cov, tau)
     if q_rn_m2_s:
         sigma = np.sqrt(sigma * sigma + q_rn_m2_s * tau)
