@@ -54,6 +54,7 @@ def synthesized(n: int, where: Path) -> Path:
     dest = where / f"hub{n}"
     shutil.copytree(SPECS[3], dest)
     mission = yaml.safe_load((dest / "mission.yaml").read_text())
+    mission["extends"]["spec"] = str((SPECS[3] / mission["extends"]["spec"]).resolve())
     mission["name"] = f"hub{n}"
     mission["spacecraft"] = [{"id": "hub"}] + [{"id": f"r{i}"} for i in range(1, n)]
     (dest / "mission.yaml").write_text(yaml.safe_dump(mission, sort_keys=False))

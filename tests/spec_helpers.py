@@ -157,3 +157,19 @@ def spec_with_properties(dst: Path, entries, link: dict | None = None) -> Path:
             text = text.replace(f"  {k}: true", f"  {k}: {'true' if v else 'false'}")
         (spec / "assumptions.yaml").write_text(text)
     return spec
+
+
+def copy_spec_dir(source: Path, dest: Path) -> Path:
+    """A copy of the spec directory ``source`` at ``dest`` that still finds the spec it extends
+    (mission.yaml ``extends.spec`` made absolute: a relative one would point next to ``dest``)."""
+    import yaml
+
+    shutil.copytree(source, dest)
+    mission = dest / "mission.yaml"
+    doc = yaml.safe_load(mission.read_text(encoding="utf-8"))
+    ext = doc.get("extends")
+    if ext and not Path(ext["spec"]).is_absolute():
+        text = mission.read_text(encoding="utf-8")
+        base = (source / ext["spec"]).resolve()
+        mission.write_text(text.replace(f"spec: {ext['spec']}", f"spec: {base}", 1), encoding="utf-8")
+    return dest

@@ -6,10 +6,10 @@
 #            CubeSat Formation Flying Telescope" (AAS GNC 2022).
 #   [AFF]    McLoughlin, Campbell, "Distributed Estimate Fusion Filter for Large Spacecraft
 #            Formations" (seed 002; a hub and many reflectors: Stellar Imager, MAXIM).
-# Every file but this one, roles.yaml, regimes.yaml, assumptions.yaml and properties.yaml is
-# spec/visors's: the member's own logic (FD, FR, modes, bus) does not depend on how many
-# members there are. What changes with N is the role protocol (roles.yaml: the handover is
-# addressed to one remote, the pair the L2 call was about) and what the properties count.
+# The member's own logic (FD, FR, modes, bus) does not depend on how many members there are:
+# it is spec/visors's, taken as it is (`extends`). What changes with N is the role protocol
+# (roles.yaml: the handover is addressed to one remote, the pair the L2 call was about), the
+# regimes' role combinations, the assumptions and what the properties count.
 kind: mission
 name: hub3
 title: "Hub and two reflectors (VISORS fault management, N = 3)"
@@ -22,6 +22,9 @@ spacecraft:
   - {id: hub, title: "Hub (detector)"}
   - {id: r1, title: "Reflector 1"}
   - {id: r2, title: "Reflector 2"}
+extends:
+  spec: ../visors
+  files: [bus, modes, monitors, fault_response]
 fd_period_s: 1.0            # [FM] Fault Detection Implementation: "nominal rate of 1Hz"
 references:
   - {id: FM, title: "Development of an Autonomous Distributed Fault Management Architecture for Spacecraft Formations Involving Proximity Operations"}

@@ -38,9 +38,10 @@ def test_commands_that_take_any_number_of_members(tmp_path, cli, argv, text):
 
 
 def test_generate_and_report_take_three_members(tmp_path, cli):
-    r = cli("generate", HUB3, "--out", tmp_path / "g", "--no-svg")
-    assert r.code == 0, r
-    assert (tmp_path / "g" / "c" / "hub3_logic.c").exists()
+    for spec in (HUB3, VISORS.parent / "hub4"):  # hub4: max_active 2 is nothing the tables hold
+        r = cli("generate", spec, "--out", tmp_path / spec.name, "--no-svg")
+        assert r.code == 0, r
+        assert (tmp_path / spec.name / "c" / f"{spec.name}_logic.c").exists()
     r = cli("report", HUB3, "--only", "l2.complete", "--out", tmp_path / "r.html")
     assert r.code == 0, r
 

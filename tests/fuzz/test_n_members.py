@@ -4,7 +4,6 @@ ordered pair, the same property definitions as prove, the assumptions as the for
 states them for N members."""
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import pytest
@@ -12,6 +11,7 @@ import yaml
 import z3
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from spec_helpers import copy_spec_dir
 
 from visors_logic import GroundCommand, load_spec
 from visors_logic.fuzz import FuzzOptions, run_fuzz
@@ -44,8 +44,7 @@ def make_world(spec):
 
 def with_property(tmp_path: Path, ident: str, always: str) -> Path:
     """spec/hub3 copied, with one more ``always`` property."""
-    target = tmp_path / "hub3_false"
-    shutil.copytree(HUB3, target)
+    target = copy_spec_dir(HUB3, tmp_path / "hub3_false")
     doc = yaml.safe_load((target / "properties.yaml").read_text(encoding="utf-8"))
     doc["properties"].append({"id": ident, "text": f"deliberately false: {always}", "always": always})
     (target / "properties.yaml").write_text(yaml.safe_dump(doc, sort_keys=False), encoding="utf-8")

@@ -17,11 +17,11 @@ What is held here comes from the papers, not from the code under test:
 """
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import pytest
 import yaml
+from spec_helpers import copy_spec_dir
 
 from visors_logic.errors import SpecError
 from visors_logic.spec.load import load_spec
@@ -36,9 +36,7 @@ CONOPS = REPO / "spec" / "visors_conops2022"
 
 
 def _copy(tmp_path: Path, source: Path, name: str = "spec") -> Path:
-    dest = tmp_path / name
-    shutil.copytree(source, dest)
-    return dest
+    return copy_spec_dir(source, tmp_path / name)
 
 
 def _edit(path: Path, old: str, new: str) -> None:
@@ -317,3 +315,29 @@ def test_handovers_from_two_senders_in_one_cycle_do_not_depend_on_their_order():
     other, _ = rt.step(r2, StepInputs(_healthy(spec), inbox=(newer, older)), sender="r2")
     assert one == other
     assert (one.role, one.epoch) == ("active", 7)
+
+
+# ---------------------------------------------------------------- extends
+
+def test_a_spec_extends_another_ones_files(tmp_path):
+    """spec/hub3 takes spec/visors's bus, modes, monitors and fault_response as they are."""
+    three, visors = load_spec(HUB3), load_spec(VISORS)
+    assert three.fault_response == visors.fault_response and three.monitors == visors.monitors
+    assert three.mode_transitions == visors.mode_transitions and three.bus == visors.bus
+    # a kind both extended and present here: a located error
+    spec = _copy(tmp_path, HUB3)
+    (spec / "bus.yaml").write_text((VISORS / "bus.yaml").read_text())
+    with pytest.raises(SpecError) as exc:
+        load_spec(spec)
+    text = str(exc.value)
+    assert "bus is both extended and in this directory" in text
+    assert f"mission.yaml:{_line(spec / 'mission.yaml', 'files: [bus')}" in text
+
+
+def test_an_extended_spec_must_be_valid_and_must_not_extend_in_turn(tmp_path):
+    base = _copy(tmp_path, HUB3, "base")  # itself extends spec/visors
+    spec = _copy(tmp_path, HUB3, "top")
+    _edit(spec / "mission.yaml", f"spec: {(HUB3 / '../visors').resolve()}", f"spec: {base}")
+    with pytest.raises(SpecError) as exc:
+        load_spec(spec)
+    assert "is not valid" in str(exc.value) and "extends another one in turn" in str(exc.value)

@@ -400,8 +400,10 @@ _KNOWN = {
                        "cite", "generated"},
     "Regime": {"id", "title", "allowed_roles", "autonomous_transitions", "fault_response", "reset_on_entry"},
     "RegimeTransition": {"id", "source", "target", "trigger", "kind"},
+    # max_active (a bound on the formation, read by prove and fuzz) and handover (where the
+    # runtime addresses a role message) are nothing a member's tables or guards hold
     "RoleSwitch": {"demote_before_promote", "epoch_initial", "accept_when", "accept_when_text", "role_on_boot",
-                   "regime_on_boot", "epochs", "recv_switch"},
+                   "regime_on_boot", "epochs", "recv_switch", "max_active", "handover"},
     "Bus": {"states", "initial", "hosts_software", "transitions"},
     "BusTransition": {"id", "source", "target", "trigger", "kind", "warning_s"},
     # meaning: read through spec.facts (the backends name no id)

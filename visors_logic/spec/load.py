@@ -48,8 +48,9 @@ def load_spec(path: str | Path) -> ir.Spec:
 
 # ------------------------------------------------------------------ pass 1 and 2
 
-def _read_files(root: Path) -> dict[str, tuple[str, Node]]:
-    """kind -> (file name, document). Raises with every syntax and schema error."""
+def _read_files(root: Path, extending: bool = False) -> dict[str, tuple[str, Node]]:
+    """kind -> (file name, document). Raises with every syntax and schema error. ``extending``:
+    ``root`` is a spec another one extends (read as it is; it may not extend one itself)."""
     check_path(root, "spec", "directory")  # missing, a file, a symlink loop: each its own message
     # Every *.yaml entry is read, so a directory or a broken link named like a spec file is
     # reported rather than skipped; hidden files (editor locks, .#x.yaml) are not spec files.
@@ -86,14 +87,49 @@ def _read_files(root: Path) -> dict[str, tuple[str, Node]]:
             docs[kind] = (name, data)
         else:
             docs[kind] = (name, None)  # type: ignore[assignment]  # present but broken
+    mission = docs.get("mission", (None, None))[1]
+    claimed: set[str] = set()  # kinds mission.yaml takes from the spec it extends
+    if mission is not None and "extends" in mission:
+        if extending:
+            out.error(mission.at("extends"), "an extended spec extends another one in turn",
+                      "extend the spec it extends directly")
+            out.raise_if_any()
+        claimed = set(mission["extends"]["files"])
+        _extend(root, mission, docs, out)
     for kind in REQUIRED_KINDS:
         # <kind>.yaml exists but could not be read: that error is already reported, and
         # "no file of kind ..., add <kind>.yaml" would tell the user to create a file they have.
-        if kind not in docs and kind not in unreadable:
+        if kind not in docs and kind not in unreadable and kind not in claimed:
             out.error(Location(str(root)), f"no file of kind {kind!r}",
                       f"add {kind}.yaml starting with 'kind: {kind}'")
     out.raise_if_any()
     return docs
+
+
+def _extend(root: Path, mission: Node, docs: dict[str, tuple[str, Node]], out: Collector) -> None:
+    """mission.yaml ``extends: {spec: DIR, files: [kinds]}``: those kinds come from the spec in
+    DIR (relative to this one), read and validated there, so their errors name its files."""
+    ext = mission["extends"]
+    base = (root / ext["spec"]).resolve()
+    if base == root.resolve():
+        out.error(ext.at("spec"), "a spec cannot extend itself", "name another spec directory")
+        return
+    try:
+        inherited = _read_files(base, extending=True)
+    except SpecError as exc:
+        out.error(ext.at("spec"), f"the extended spec {ext['spec']!r} ({base}) is not valid: "
+                  f"{len(exc.diagnostics)} problem(s), the first: {exc.diagnostics[0].message}",
+                  f"run visors-logic check {base}")
+        return
+    for i, kind in enumerate(ext["files"]):
+        if kind in docs:
+            out.error(ext["files"].at(i), f"{kind} is both extended and in this directory ({docs[kind][0]})",
+                      f"remove {kind!r} from extends.files or the file here")
+        elif kind not in inherited:
+            out.error(ext["files"].at(i), f"the extended spec {ext['spec']!r} has no file of kind {kind!r}",
+                      "list only kinds it has")
+        else:
+            docs[kind] = inherited[kind]
 
 
 # The generated C holds these fields in the types named (visors_logic/codegen/c99.py): a value

@@ -59,6 +59,13 @@ MISSION = _file("mission", {
     "spacecraft": array(obj({"id": ID, "title": TEXT}, ["id"]), 2),
     "fd_period_s": {"type": "number", "exclusiveMinimum": 0},
     "references": array(obj({"id": {"type": "string"}, "title": TEXT}, ["id", "title"])),
+    "extends": obj({
+        "spec": {"type": "string", "description": "another spec directory, relative to this one"},
+        "files": {"type": "array", "minItems": 1, "uniqueItems": True,
+                  "items": {"type": "string", "enum": ["bus", "roles", "regimes", "modes", "monitors",
+                                                       "fault_response", "fmeca", "assumptions", "properties"]},
+                  "description": "the kinds of file taken from it (this directory must not have them)"},
+    }, ["spec", "files"], "files of another spec this one uses as they are (the same member logic)"),
 }, ["name", "spacecraft"], "Mission: name, spacecraft and references")
 
 TRANSITION_BASE = {"id": ID, "from": ID, "to": ID, "trigger": ID, "kind": KIND, "cite": CITE}
