@@ -25,6 +25,54 @@ def broken_copy(tmp_path: Path, name: str, file: str, old: str, new: str, count:
     return target
 
 
+def assert_round_trip(world, make_world, properties):
+    """The world's program written as entries and read back is the same program, and replayed
+    on a fresh world (``make_world()``) gives the same trace, with no violation."""
+    from visors_logic.fuzz.shrink import Program, run
+
+    program = Program.from_world(world)
+    period = world.spec.fd_period_s
+    again = Program.from_entries(program.to_entries(period), period, len(program.ticks))
+    assert again.ticks == program.ticks
+    replayed, violation, valid = run(again, make_world, properties)
+    assert valid and violation is None
+    assert replayed.trace()["steps"] == world.trace()["steps"]
+    return program
+
+
+def z3_assumption_value(model, world, ground: dict, name: str) -> bool:
+    """The formation model's environment assumption ``name`` on its own symbolic frame, every
+    variable it reads replaced by the fuzz world's concrete value (channels in the model's
+    direction order): what the fuzzer's own predicate must agree with, for any N."""
+    import z3
+
+    from visors_logic.verify.formation import ENV_ASSUMPTIONS
+
+    enc, ops, d = model.enc, model.ops, model.d
+    f = model.frame(0)
+    model.add_inputs(f, 0)
+    subs = []
+    for x, m in zip(world.ids, f.members):
+        s = world.state(x)
+        subs += [(m["role"], enc.role_c(s.role)), (m["regime"], enc.regime_c(s.regime)),
+                 (m["epoch"], z3.IntVal(s.epoch))]
+    assert [(world.ids[a], world.ids[b]) for a, b in model.directions] == list(world.directions)
+    for direction, slots in zip(world.directions, f.channels):
+        msgs = world.channels[direction].role_messages()
+        assert len(msgs) <= len(slots)
+        for k, slot in enumerate(slots):
+            msg = msgs[k] if k < len(msgs) else None
+            subs += [(slot[0], z3.BoolVal(msg is not None)), (slot[1], z3.IntVal(msg.epoch if msg else 0))]
+            subs += [(extra, z3.BoolVal(False)) for extra in slot[2:]]  # not a 2022 role-switch flag
+    for x, inp in zip(world.ids, f.inputs):
+        cmd = ground.get(x)
+        gname = "none" if cmd is None else ("commissioned" if cmd.kind == "commissioned" else f"{cmd.kind}__{cmd.name}")
+        subs += [(inp["ground"], ops.enum(d.ground, gname)), (inp["ground_epoch"], z3.IntVal(cmd.epoch if cmd else 0))]
+    value = z3.simplify(z3.substitute(ENV_ASSUMPTIONS[name](model, f), *subs))
+    assert z3.is_true(value) or z3.is_false(value), value
+    return z3.is_true(value)
+
+
 @pytest.fixture(scope="session")
 def spec():
     return load_spec(VISORS)

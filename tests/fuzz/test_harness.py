@@ -2,7 +2,6 @@
 predicates) and the property checks on hand-built situations."""
 from __future__ import annotations
 
-import z3
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -10,10 +9,11 @@ from visors_logic import GroundCommand
 from visors_logic.fuzz import assumptions as A
 from visors_logic.fuzz.harness import Link, World
 from visors_logic.fuzz.machine import bring_up, fault_catalog
-from visors_logic.fuzz.properties import PROPERTIES, Checker, catalogue
-from visors_logic.fuzz.shrink import Program, run
+from visors_logic.fuzz.properties import Checker, catalogue
 from visors_logic.runtime.messages import RoleSwitchCommand, ShutdownNotice, StateOfHealth
 from visors_logic.verify.formation import ENV_ASSUMPTIONS, FormationModel
+
+from .conftest import assert_round_trip, z3_assumption_value
 
 ALL = tuple(ENV_ASSUMPTIONS)
 
@@ -114,42 +114,10 @@ def test_program_round_trip_and_replay(spec):
     w.set_link("osc", "delay")
     w.queue_telemetry("dsc", "planner_ok", False)
     w.advance(70)
-    program = Program.from_world(w)
-    again = Program.from_entries(program.to_entries(spec.fd_period_s), spec.fd_period_s, len(program.ticks))
-    assert again.ticks == program.ticks
-    replayed, violation, valid = run(again, lambda: make_world(spec), ALL)
-    assert valid and violation is None
-    assert replayed.trace()["steps"] == w.trace()["steps"]
+    assert_round_trip(w, lambda: make_world(spec), ALL)
 
 
 # ------------------------------------------------------------------ assumptions = the Z3 model's
-
-def _z3_value(model: FormationModel, world: World, ground: dict, name: str) -> bool:
-    """The formation model's predicate ``name``, on the model's own symbolic frame with every
-    variable it reads replaced by the world's concrete value."""
-    enc, ops, d = model.enc, model.ops, model.d
-    f = model.frame(0)
-    model.add_inputs(f, 0)
-    subs = []
-    for x, m in zip(world.ids, f.members):
-        s = world.state(x)
-        subs += [(m["role"], enc.role_c(s.role)), (m["regime"], enc.regime_c(s.regime)),
-                 (m["epoch"], z3.IntVal(s.epoch))]
-    for x, slots in zip(world.ids, f.channels):
-        msgs = world.links[x].role_messages()
-        assert len(msgs) <= len(slots)
-        for k, slot in enumerate(slots):
-            msg = msgs[k] if k < len(msgs) else None
-            subs += [(slot[0], z3.BoolVal(msg is not None)), (slot[1], z3.IntVal(msg.epoch if msg else 0))]
-            subs += [(extra, z3.BoolVal(False)) for extra in slot[2:]]  # not a 2022 role-switch flag
-    for x, inp in zip(world.ids, f.inputs):
-        cmd = ground.get(x)
-        gname = "none" if cmd is None else ("commissioned" if cmd.kind == "commissioned" else f"{cmd.kind}__{cmd.name}")
-        subs += [(inp["ground"], ops.enum(d.ground, gname)), (inp["ground_epoch"], z3.IntVal(cmd.epoch if cmd else 0))]
-    value = z3.simplify(z3.substitute(ENV_ASSUMPTIONS[name](model, f), *subs))
-    assert z3.is_true(value) or z3.is_false(value), value
-    return z3.is_true(value)
-
 
 _MODELS: dict = {}
 situation = st.fixed_dictionaries({
@@ -178,7 +146,7 @@ def test_assumptions_agree_with_the_formation_model(spec, case):
             world.links[x].push(RoleSwitchCommand(x, e))
     ground = {x: c for x, c in zip(world.ids, case["ground"]) if c is not None}
     for name in A.GROUND_ASSUMPTIONS:
-        assert A.GROUND_ASSUMPTIONS[name](world, ground) == _z3_value(model, world, ground, name), name
+        assert A.GROUND_ASSUMPTIONS[name](world, ground) == z3_assumption_value(model, world, ground, name), name
 
 
 def test_assumption_names_are_the_formation_models(spec):

@@ -8,7 +8,6 @@ from pathlib import Path
 
 import pytest
 import yaml
-import z3
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from spec_helpers import copy_spec_dir
@@ -20,11 +19,10 @@ from visors_logic.fuzz.harness import World
 from visors_logic.fuzz.machine import bring_up
 from visors_logic.fuzz.properties import Checker, catalogue
 from visors_logic.fuzz.report import to_text
-from visors_logic.fuzz.shrink import Program, run
 from visors_logic.runtime.messages import RoleSwitchCommand, StateOfHealth
 from visors_logic.verify.formation import ENV_ASSUMPTIONS, FormationModel
 
-from .conftest import REPO
+from .conftest import REPO, assert_round_trip, z3_assumption_value
 
 HUB3 = REPO / "spec" / "hub3"
 HUB4 = REPO / "spec" / "hub4"
@@ -106,43 +104,11 @@ def test_program_round_trip_and_replay_with_three_members(hub3):
     w.set_link(("r1", "hub"), "delay")
     w.queue_telemetry("hub", "planner_ok", False)
     w.advance(150)
-    program = Program.from_world(w)
+    program = assert_round_trip(w, lambda: make_world(hub3), ALL)
     assert any(kind == "link" and v == ("hub", "drop") and x == "r2" for t in program.ticks for kind, x, v in t)
-    again = Program.from_entries(program.to_entries(hub3.fd_period_s), hub3.fd_period_s, len(program.ticks))
-    assert again.ticks == program.ticks
-    replayed, violation, valid = run(again, lambda: make_world(hub3), ALL)
-    assert valid and violation is None
-    assert replayed.trace()["steps"] == w.trace()["steps"]
 
 
 # ------------------------------------------------------------------ assumptions = the Z3 model's, N = 3
-
-def _z3_value(model: FormationModel, world: World, ground: dict, name: str) -> bool:
-    """The formation model's predicate ``name`` on its own symbolic frame, every variable it
-    reads replaced by the world's concrete value (channels in the model's direction order)."""
-    enc, ops, d = model.enc, model.ops, model.d
-    f = model.frame(0)
-    model.add_inputs(f, 0)
-    subs = []
-    for x, m in zip(world.ids, f.members):
-        s = world.state(x)
-        subs += [(m["role"], enc.role_c(s.role)), (m["regime"], enc.regime_c(s.regime)),
-                 (m["epoch"], z3.IntVal(s.epoch))]
-    assert [(world.ids[a], world.ids[b]) for a, b in model.directions] == list(world.directions)
-    for direction, slots in zip(world.directions, f.channels):
-        msgs = world.channels[direction].role_messages()
-        for k, slot in enumerate(slots):
-            msg = msgs[k] if k < len(msgs) else None
-            subs += [(slot[0], z3.BoolVal(msg is not None)), (slot[1], z3.IntVal(msg.epoch if msg else 0))]
-            subs += [(extra, z3.BoolVal(False)) for extra in slot[2:]]
-    for x, inp in zip(world.ids, f.inputs):
-        cmd = ground.get(x)
-        gname = "none" if cmd is None else ("commissioned" if cmd.kind == "commissioned" else f"{cmd.kind}__{cmd.name}")
-        subs += [(inp["ground"], ops.enum(d.ground, gname)), (inp["ground_epoch"], z3.IntVal(cmd.epoch if cmd else 0))]
-    value = z3.simplify(z3.substitute(ENV_ASSUMPTIONS[name](model, f), *subs))
-    assert z3.is_true(value) or z3.is_false(value), value
-    return z3.is_true(value)
-
 
 _MODELS: dict = {}
 _ROLE = st.sampled_from(["active", "passive"])
@@ -170,7 +136,7 @@ def test_assumptions_agree_with_the_formation_model_for_three_members(hub3, case
         world.agents[x].state = world.state(x).evolve(role=role, regime=regime, epoch=epoch)
     ground = {x: c for x, c in zip(world.ids, case["ground"]) if c is not None}
     for name in A.GROUND_ASSUMPTIONS:
-        assert A.GROUND_ASSUMPTIONS[name](world, ground) == _z3_value(model, world, ground, name), name
+        assert A.GROUND_ASSUMPTIONS[name](world, ground) == z3_assumption_value(model, world, ground, name), name
 
 
 def test_autonomy_needs_max_active_members_active(hub3):

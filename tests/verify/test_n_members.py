@@ -53,6 +53,13 @@ def _with_properties(spec: Path, entries) -> Path:
     return spec
 
 
+def _refusal(spec: Path) -> str:
+    """The located errors load_spec gives ``spec`` (it must refuse it)."""
+    with pytest.raises(SpecError) as exc:
+        load_spec(spec)
+    return str(exc.value)
+
+
 def _line(path: Path, needle: str) -> int:
     for i, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
         if needle in line:
@@ -78,9 +85,7 @@ def test_the_hub_specs_declare_their_members_and_bound():
 def test_max_active_must_bound_something(tmp_path):
     spec = _copy(tmp_path, HUB3)
     _edit(spec / "roles.yaml", "  max_active: 1", "  max_active: 3")
-    with pytest.raises(SpecError) as exc:
-        load_spec(spec)
-    text = str(exc.value)
+    text = _refusal(spec)
     assert f"roles.yaml:{_line(spec / 'roles.yaml', 'max_active: 3')}" in text
     assert "at most 2" in text
 
@@ -89,10 +94,9 @@ def test_allowed_roles_give_one_role_per_spacecraft(tmp_path):
     spec = _copy(tmp_path, HUB3)
     _edit(spec / "regimes.yaml", "    allowed_roles: [[active, passive, passive]]",
           "    allowed_roles: [[active, passive]]")
-    with pytest.raises(SpecError) as exc:
-        load_spec(spec)
-    assert "2 roles for 3 spacecraft" in str(exc.value)
-    assert f"regimes.yaml:{_line(spec / 'regimes.yaml', 'allowed_roles: [[active, passive]]')}" in str(exc.value)
+    text = _refusal(spec)
+    assert "2 roles for 3 spacecraft" in text
+    assert f"regimes.yaml:{_line(spec / 'regimes.yaml', 'allowed_roles: [[active, passive]]')}" in text
 
 
 def test_the_two_member_auto_switch_is_refused_with_three_members(tmp_path):
@@ -100,9 +104,7 @@ def test_the_two_member_auto_switch_is_refused_with_three_members(tmp_path):
     mission = (spec / "mission.yaml").read_text()
     last = [line for line in mission.splitlines() if line.strip().startswith("- {id: osc")][0]
     _edit(spec / "mission.yaml", last, last + "\n  - {id: third}")
-    with pytest.raises(SpecError) as exc:
-        load_spec(spec)
-    text = str(exc.value)
+    text = _refusal(spec)
     assert "auto_switch is the two-spacecraft chief auto-switch" in text
     # located at the auto_switch block (its mapping starts on the line after the key)
     assert f"fault_response.yaml:{_line(spec / 'fault_response.yaml', 'auto_switch:') + 1}:" in text
@@ -111,9 +113,7 @@ def test_the_two_member_auto_switch_is_refused_with_three_members(tmp_path):
 def test_member_ids_may_not_shadow_the_formation_observables(tmp_path):
     spec = _copy(tmp_path, HUB3)
     _edit(spec / "mission.yaml", "{id: r2,", "{id: formation,")
-    with pytest.raises(SpecError) as exc:
-        load_spec(spec)
-    assert "'formation' is reserved" in str(exc.value)
+    assert "'formation' is reserved" in _refusal(spec)
 
 
 def test_the_link_has_a_channel_per_ordered_pair():
@@ -327,9 +327,7 @@ def test_a_spec_extends_another_ones_files(tmp_path):
     # a kind both extended and present here: a located error
     spec = _copy(tmp_path, HUB3)
     (spec / "bus.yaml").write_text((VISORS / "bus.yaml").read_text())
-    with pytest.raises(SpecError) as exc:
-        load_spec(spec)
-    text = str(exc.value)
+    text = _refusal(spec)
     assert "bus is both extended and in this directory" in text
     assert f"mission.yaml:{_line(spec / 'mission.yaml', 'files: [bus')}" in text
 
@@ -338,6 +336,5 @@ def test_an_extended_spec_must_be_valid_and_must_not_extend_in_turn(tmp_path):
     base = _copy(tmp_path, HUB3, "base")  # itself extends spec/visors
     spec = _copy(tmp_path, HUB3, "top")
     _edit(spec / "mission.yaml", f"spec: {(HUB3 / '../visors').resolve()}", f"spec: {base}")
-    with pytest.raises(SpecError) as exc:
-        load_spec(spec)
-    assert "is not valid" in str(exc.value) and "extends another one in turn" in str(exc.value)
+    text = _refusal(spec)
+    assert "is not valid" in text and "extends another one in turn" in text

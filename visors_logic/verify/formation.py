@@ -201,16 +201,6 @@ class FormationModel:
             parts += self.link_constraints(f.channels[c], link, send_valid)
         return ops.and_(*parts), outs
 
-    def peer_of(self, f: Frame, x: int) -> Any:
-        """The member index member ``x``'s step is about (its only remote with two members)."""
-        if self.n == 2:
-            return z3.IntVal(self.remotes[x][0])
-        peer = f.inputs[x]["peer"]
-        out: Any = z3.IntVal(self.remotes[x][-1])
-        for i, y in reversed(list(enumerate(self.remotes[x][:-1]))):
-            out = z3.If(peer == i, z3.IntVal(y), out)
-        return out
-
     def link_constraints(self, channel, link, send_valid) -> list:
         """What the spec's link may not do, as constraints on one direction's choices."""
         spec, parts = self.link_spec, []

@@ -99,20 +99,21 @@ def candidates(model: FormationModel) -> dict[str, Pred]:
         for i, sub in enumerate(enc.d.subsystems):
             out[f"m{x}.cycles_{sub}_bounded"] = (
                 lambda M, f, m=m, i=i: z3.And(m(f)["cycles"][i] >= 0, m(f)["cycles"][i] <= fr.l1.power_cycle_limit))
+    names = model.channel_names()
     for c, (x, y) in enumerate(model.directions):
         # Messages from x carry epochs x has used; a fresh one means x has demoted itself.
-        out[f"ch{model.channel_names()[c]}.epochs_not_above_sender"] = lambda M, f, c=c, x=x: z3.And(
+        out[f"ch{names[c]}.epochs_not_above_sender"] = lambda M, f, c=c, x=x: z3.And(
             *[z3.Implies(valid, epoch <= f.members[x]["epoch"]) for valid, epoch, _ in f.channels[c]])
         # While a member is outside the ground regime, no ground role assignment has happened
         # since autonomy began (both assumptions), so a fresh message is a demotion's handover.
-        out[f"ch{model.channel_names()[c]}.fresh_epoch_is_sender_epoch"] = lambda M, f, c=c, x=x, y=y: z3.Implies(
+        out[f"ch{names[c]}.fresh_epoch_is_sender_epoch"] = lambda M, f, c=c, x=x, y=y: z3.Implies(
             _outside(M, f), z3.And(*[
                 z3.Implies(z3.And(valid, epoch > f.members[y]["epoch"]), epoch == f.members[x]["epoch"])
                 for valid, epoch, _ in f.channels[c]]))
-        out[f"ch{model.channel_names()[c]}.fresh_means_sender_passive"] = lambda M, f, c=c, x=x: z3.Implies(
+        out[f"ch{names[c]}.fresh_means_sender_passive"] = lambda M, f, c=c, x=x: z3.Implies(
             z3.And(_outside(M, f), _fresh(M, f, c)), f.members[x]["role"] != active)
         # A fresh message is at most its receiver's epoch + what the other members have used.
-        out[f"ch{model.channel_names()[c]}.fresh_above_every_member"] = lambda M, f, c=c: z3.Implies(
+        out[f"ch{names[c]}.fresh_above_every_member"] = lambda M, f, c=c: z3.Implies(
             _outside(M, f), z3.And(*[
                 z3.Implies(ok, z3.And(*[epoch >= m["epoch"] for m in f.members]))
                 for ok, (_, epoch, _) in zip(_fresh_slots(M, f, c), f.channels[c])]))
