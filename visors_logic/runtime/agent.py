@@ -83,10 +83,7 @@ class Agent:
         if self.state.app_running and not was_running:
             # A booting app starts with an empty (nominal) telemetry database and FD history:
             # they are the app's volatile memory. The spacecraft refills it from its next tick.
-            self.fd.reset()
-            self.db.values = dict(self.db.nominal)
-            self.db.last_remote_time = t
-            self.statuses = dict(self.fd.healthy)
+            self.statuses = self._forget(self.db, self.fd, t)
         if self.state.app_running and self._isl_on():
             self.seq += 1
             out = StepOutputs(out.messages + (self.state_of_health(),), out.decision, out.log)
@@ -124,17 +121,21 @@ class Agent:
             messages += [self._stamp(m) for m in out.messages]
             logs += out.log
             decision = out.decision or decision
-        if self.state.app_running and not was_running:
-            for r, (db, fd) in self.pairs.items():
-                fd.reset()
-                db.values = dict(db.nominal)
-                db.last_remote_time = t
-                self.pair_statuses[r] = dict(fd.healthy)
+        if self.state.app_running and not was_running:  # every pair's volatile memory, as above
+            self.pair_statuses = {r: self._forget(db, fd, t) for r, (db, fd) in self.pairs.items()}
             self.statuses = self.pair_statuses[self.remotes[0]]
         if self.state.app_running and self._isl_on():
             self.seq += 1
             messages.append(self.state_of_health())
         return StepOutputs(tuple(messages), decision, tuple(logs))
+
+    @staticmethod
+    def _forget(db: TelemetryDB, fd: FaultDetector, t: float) -> dict[str, bool]:
+        """A booting app's telemetry database and FD history: nominal, empty; healthy statuses."""
+        fd.reset()
+        db.values = dict(db.nominal)
+        db.last_remote_time = t
+        return dict(fd.healthy)
 
     def _stamp(self, message: Message) -> Message:
         self.seq += 1

@@ -48,6 +48,11 @@ def _role_message(message) -> bool:
     return carries_role(message) or isinstance(message, RoleSwitchFlag)
 
 
+def _role_message_for(message, me: str) -> bool:
+    """A role message member ``me`` takes: not one addressed to another member (``to``)."""
+    return _role_message(message) and getattr(message, "to", "") in ("", me)
+
+
 class RuntimeBuildError(BadInput, ValueError):
     """The spec lacks something the runtime needs (reported before any machine runs)."""
 
@@ -140,7 +145,7 @@ class Runtime:
                 and not inputs.bus_warning and not inputs.diagnosis_changed and self.auto_switch is None
                 and not (state.app_running and (state.demote_pending
                                                  or not inputs.statuses.get(self.app_status, True)))
-                and not any(_role_message(m) and getattr(m, "to", "") in ("", me) for m in inputs.inbox))
+                and not any(_role_message_for(m, me) for m in inputs.inbox))
 
     def step(self, state: AgentState, inputs: StepInputs, sender: str = "") -> tuple[AgentState, StepOutputs]:
         if self.quiet(state, inputs, sender):
@@ -187,8 +192,7 @@ class Runtime:
         this member's inbox: the formation model's channels carry it to its addressee only."""
         ground = [c for c in inputs.ground if self._known_command(c, log)]
         events = [e for e in inputs.events if self._known_event(e, log)]
-        inbox = [(True, m.epoch, isinstance(m, RoleSwitchFlag)) for m in inputs.inbox
-                 if _role_message(m) and getattr(m, "to", "") in ("", me)]
+        inbox = [(True, m.epoch, isinstance(m, RoleSwitchFlag)) for m in inputs.inbox if _role_message_for(m, me)]
         last = max(len(ground), 1) - 1  # the step that takes messages, diagnosis, first event
         for i in range(last + max(len(events), 1)):
             command = ground[i] if i < len(ground) else None
