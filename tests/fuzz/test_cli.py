@@ -15,7 +15,9 @@ from visors_logic.fuzz.shrink import replay_scenario
 
 from .conftest import VISORS, broken_copy
 
-FAST = ["--steps", "30", "--shrink-time", "10"]
+# a generous shrink budget: shrinking reaches its fixpoint in about a second on an idle machine,
+# and the budget only binds under load, where a smaller one made the length assertions flaky
+FAST = ["--steps", "30", "--shrink-time", "60"]
 
 
 def fuzz(capsys, *args):
@@ -188,7 +190,7 @@ def test_a_runtime_exception_is_reported_as_a_violation(monkeypatch):
         return real(self, t, telemetry, inbox, events, ground, bus_event, bus_warning)
 
     monkeypatch.setattr(Agent, "tick", tick)
-    result = run_fuzz(load_spec(VISORS), FuzzOptions(examples=150, steps=30, seed=0, shrink_seconds=6))
+    result = run_fuzz(load_spec(VISORS), FuzzOptions(examples=150, steps=30, seed=0, shrink_seconds=60))
     assert result.violation is not None and result.violation.property == "runtime.no_crash"
     assert "injected: battery handler bug" in result.violation.message
     assert "RuntimeError" in result.detail

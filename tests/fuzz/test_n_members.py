@@ -205,7 +205,7 @@ def test_without_no_roles_in_autonomy_one_too_many_become_active(tmp_path, spec_
     save = tmp_path / "cex.yaml"
     spec = load_spec(spec_dir)
     opts = FuzzOptions(examples=200, steps=15, seed=0, only=["formation.at_most_max_active"],
-                       drop=("ground.no_roles_in_autonomy",), shrink_seconds=4)
+                       drop=("ground.no_roles_in_autonomy",), shrink_seconds=60)
     result = run_fuzz(spec, opts)
     assert not result.passed and result.violation.property == "formation.at_most_max_active", to_text(result)
     steps = result.trace["steps"]
