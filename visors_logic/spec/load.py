@@ -13,7 +13,6 @@ Only a spec that passes all three becomes a :class:`~visors_logic.spec.ir.Spec`.
 from __future__ import annotations
 
 import difflib
-import itertools
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
@@ -572,8 +571,9 @@ class _Builder:
                     self.out.error(r["allowed_roles"].at(i), f"{len(pair)} roles for {members} spacecraft",
                                    f"give one role per spacecraft of mission.yaml ({members})")
                 if members > 2:
-                    # A combination: the members run identical code, so every order is allowed.
-                    pairs.update(itertools.permutations(pair))
+                    # A combination: the members run identical code, so every order is allowed
+                    # (its distinct orders: N! permutations of a 16-member list would not end).
+                    pairs.update(_orders(tuple(pair)))
                 else:
                     pairs.add(tuple(pair))
             for a, b in sorted(p for p in pairs if len(p) == 2):
@@ -1026,6 +1026,19 @@ class _Builder:
                 out.append(ir.PropertyDef(p["id"], " ".join(p["text"].split()), p.get("cite", ""),
                                           kind, tree, p[kind], p.loc))
         return tuple(out)
+
+
+def _orders(roles: tuple[str, ...]) -> set[tuple[str, ...]]:
+    """The distinct orders of a multiset of roles (as ``set(itertools.permutations(roles))``,
+    without enumerating the N! permutations: C(N, k) orders for k of one role and N - k of another)."""
+    if len(roles) <= 1:
+        return {roles}
+    out: set[tuple[str, ...]] = set()
+    for first in set(roles):
+        rest = list(roles)
+        rest.remove(first)
+        out.update((first, *tail) for tail in _orders(tuple(rest)))
+    return out
 
 
 def _fits(value: Any, t: E.Type) -> bool:
