@@ -392,6 +392,20 @@ class Link:
 
 
 @dataclass(frozen=True)
+class Exclusion:
+    """roles.yaml ``exclusion``: a member leaves out of the formation estimate it shares with the
+    others (the virtual centre of seed 002, [AFF] Eqs. 13-20) every remote whose ``status``, in
+    the diagnosis of that member's pair with it, is lost: a ``working`` status false, a ``fault``
+    status true. ``status`` is one diagnosed from the remote (its monitor reads a ``source:
+    remote`` channel), so each pair has its own. Read by the fleet loop
+    (:mod:`visors_logic.fleet.sim`) only: no step, table, proof or generated code reads it."""
+
+    status: str
+    cite: str
+    loc: Location = _loc()
+
+
+@dataclass(frozen=True)
 class Assumption:
     id: str
     text: str
@@ -450,6 +464,7 @@ class Spec:
     properties: tuple[PropertyDef, ...] = ()
     link: Link = Link()
     subsystems: tuple[Subsystem, ...] = ()
+    exclusion: Exclusion | None = None  # roles.yaml ``exclusion`` (the fleet's centre membership)
 
     @cached_property
     def facts(self) -> Facts:

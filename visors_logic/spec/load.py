@@ -457,6 +457,7 @@ class _Builder:
         modes, triggers, transitions = self.modes(modes_doc, variables, regime_ids, guard_symbols)
         fault_response = self.fault_response(self.docs["fault_response"], status_ids, mode_ids,
                                              guard_symbols, modes_doc, role_ids, len(spacecraft))
+        exclusion = self.exclusion(self.docs["roles"], status_ids, monitors, channels)
         fmeca = self.fmeca(self.docs.get("fmeca"))
         assumptions = self.assumptions(self.docs.get("assumptions"))
         link = self.link(self.docs.get("assumptions"))
@@ -474,7 +475,7 @@ class _Builder:
             variables=variables, triggers=triggers, mode_transitions=transitions,
             channels=channels, statuses=statuses, monitors=monitors,
             fault_response=fault_response, fmeca=fmeca, assumptions=assumptions, link=link,
-            properties=properties, subsystems=self.subsystems,
+            properties=properties, subsystems=self.subsystems, exclusion=exclusion,
         )
 
     def spacecraft(self, doc: Node) -> tuple[ir.Spacecraft, ...]:
@@ -534,6 +535,20 @@ class _Builder:
                            "declare two roles, one with 'maneuvers: true' and one with 'maneuvers: false'")
         return (tuple(ir.Role(r["id"], bool(r["maneuvers"]), r.get("title", r["id"]), r.loc)
                       for r in doc["roles"]), list(roles))
+
+    def exclusion(self, doc: Node, statuses: Mapping[str, ir.Status], monitors, channels) -> ir.Exclusion | None:
+        """roles.yaml ``exclusion`` (:class:`ir.Exclusion`): a status diagnosed from the remote."""
+        ex = doc.get("exclusion")
+        if not isinstance(ex, Node) or not self.ref(ex, "status", statuses, "status"):
+            return None
+        remote = _remote_statuses(monitors, channels)
+        if ex["status"] not in remote:
+            self.out.error(ex.at("status"), f"status {ex['status']!r} is diagnosed from this member's own "
+                           "telemetry only: it is the same for every remote and cannot single one out",
+                           "name a status whose monitor reads a channel with 'source: remote': "
+                           + ", ".join(sorted(remote)))
+            return None
+        return ir.Exclusion(ex["status"], ex["cite"], ex.loc)
 
     def role_switch(self, doc: Node, role_ids, regime_ids, symbols, members: int = 2) -> ir.RoleSwitch:
         rs = doc["role_switch"]
@@ -1026,6 +1041,22 @@ class _Builder:
                 out.append(ir.PropertyDef(p["id"], " ".join(p["text"].split()), p.get("cite", ""),
                                           kind, tree, p[kind], p.loc))
         return tuple(out)
+
+
+def _remote_statuses(monitors, channels) -> set[str]:
+    """The statuses diagnosed (directly, or through a status they read) from a ``source: remote``
+    channel: one per pair in a formation of more than two."""
+    read: dict[str, set[str]] = {}
+    for m in monitors:
+        for c in m.conditions:
+            read.setdefault(m.status, set()).update({c.channel} if c.channel else E.names(c.expr))
+    remote = {c.id for c in channels if c.source == "remote"}
+    found: set[str] = set()
+    while True:
+        more = {s for s, names in read.items() if s not in found and names & (remote | found)}
+        if not more:
+            return found
+        found |= more
 
 
 def _orders(roles: tuple[str, ...]) -> set[tuple[str, ...]]:

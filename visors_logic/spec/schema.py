@@ -100,6 +100,9 @@ ROLES = _file("roles", {
         "regime_on_boot": ID,
     }, ["epochs", "recv_switch", "demote_before_promote", "epoch_initial", "accept_when", "role_on_boot",
         "regime_on_boot"]),
+    "exclusion": obj({"status": ID, "cite": CITE}, ["status", "cite"],
+                     "A member leaves out of its virtual centre (seed 002) every remote whose per-pair "
+                     "status is lost (a working status false, a fault status true)."),
 }, ["roles", "role_switch"], "Formation roles and the role-switch protocol")
 
 REGIMES = _file("regimes", {

@@ -1,0 +1,41 @@
+# A five-spacecraft formation kept by the AFF virtual centre (seed 002) and fault-managed with
+# the VISORS architecture: every member hosts the same FD/FR/role logic, one Agent per
+# spacecraft inside `visors-logic fleet` (scenarios/aff/*_spec.yaml).
+#   [AFF]    McLoughlin, Campbell, "Precision Formation Keeping at L2 Using the Autonomous
+#            Formation Flying Sensor" (seed 002): N members, each its own extended information
+#            filter and local virtual centre (Eqs. 8-20); Section III.C on faults.
+#   [FM]     Paletta, Arunkumar, Lightsey, "Development of an Autonomous Distributed Fault
+#            Management Architecture for Spacecraft Formations Involving Proximity Operations".
+#   [CONOPS] Lightsey et al., "Concept of Operations for the VISORS Mission" (AAS GNC 2022).
+# DECISION ([FM] "This multi-agent fault handling strategy can be applied to PFF missions with
+# arbitrary numbers of spacecraft"; [AFF] Section III: the members are identical, each runs the
+# same estimator and controller): the member's own logic (FD, FR, modes, bus) is spec/visors's,
+# taken as it is (`extends`), as in spec/hub3. What is the fleet's own is here: the members, the
+# role protocol for N (roles.yaml), the regimes' role combinations, the assumptions, what the
+# properties count, and the exclusion of a remote from the virtual centre (roles.yaml
+# `exclusion`), the response [AFF] Section III.C implies for a member that stops correcting.
+kind: mission
+name: aff5
+title: "AFF formation of five (VISORS fault management in the seed-002 fleet, N = 5)"
+description: >
+  [AFF] Fig. 6 studies five spacecraft; Section III.C: "a fault is considered to be equivalent
+  to a spacecraft performing no correction maneuvers while still transmitting the GPS-type AFF
+  signal" and "If two or more spacecraft experience a similar fault, the formation will break".
+  Each member's correction monitor (visors_logic/fleet/monitor.py) fills the telemetry channel
+  spec/visors reads for the remote's maneuver execution, one per remote; FD diagnoses
+  maneuver_execution_remote per pair and the exclusion section takes that remote out of the
+  member's virtual centre.
+spacecraft:
+  - {id: m1, title: "Member 1"}
+  - {id: m2, title: "Member 2"}
+  - {id: m3, title: "Member 3"}
+  - {id: m4, title: "Member 4"}
+  - {id: m5, title: "Member 5"}
+extends:
+  spec: ../visors
+  files: [bus, modes, monitors, fault_response]
+fd_period_s: 1.0            # [FM] Fault Detection Implementation: "nominal rate of 1Hz"
+references:
+  - {id: AFF, title: "Precision Formation Keeping at L2 Using the Autonomous Formation Flying Sensor"}
+  - {id: FM, title: "Development of an Autonomous Distributed Fault Management Architecture for Spacecraft Formations Involving Proximity Operations"}
+  - {id: CONOPS, title: "Concept of Operations for the VISORS Mission: a Two Satellite CubeSat Formation Flying Telescope"}
