@@ -113,3 +113,70 @@ def test_handover_over_a_duplicating_reordering_link(spec):
     for seed in (1, 7, 9):
         other, _ = _run(spec, seed)
         assert not [c.name for c in evaluate(other) if not c.passed], seed
+
+
+def test_a_link_that_may_not_drop_holds_role_messages_over_capacity_at_the_sender():
+    """[FM] principle 5's channel as proved: at most ``capacity`` role messages in flight. A link
+    that may delay but not drop must hold the one too many at the sender, not queue it (nor lose it)."""
+    cap = 1
+    link = Link(LinkConfig(latency_s=1.0, reorder_probability=0.5, reorder_lag_s=5, delay_probability=0.5,
+                           max_extra_delay_s=5), MEMBERS, np.random.default_rng(7),
+                allowed=ir.Link(capacity=cap, drop=False))
+    sent = received = 0
+    for t in range(1500):  # one command a second for 100 s, then time to drain the held ones
+        batch = [RoleSwitchCommand("dsc", t + 1, seq=t)] if t < 100 else []
+        sent += len(batch)
+        link.send(float(t), "dsc", "osc", batch, True)
+        assert sum(isinstance(m, RoleSwitchCommand) for _, m in link.queues["osc"]) <= cap
+        received += len(link.receive(float(t), "osc", True))
+    assert received == sent == 100  # held back, never lost
+    assert link.stats("dsc").held_for_capacity > 0 and link.stats("dsc").lost == 0
+
+
+def test_a_link_that_may_neither_drop_nor_delay_refuses_a_sender_over_capacity():
+    link = Link(LinkConfig(), MEMBERS, np.random.default_rng(0),
+                allowed=ir.Link(capacity=1, drop=False, delay=False, reorder=False))
+    link.send(0.0, "dsc", "osc", [RoleSwitchCommand("dsc", 1, seq=0)], True)
+    with pytest.raises(LinkConfigError, match="neither drop nor delay"):
+        link.send(0.0, "dsc", "osc", [RoleSwitchCommand("dsc", 2, seq=1)], True)
+
+
+def test_the_adapters_link_is_this_link():
+    """One ISL model: the adapters' IslLink delivers exactly what this Link delivers for the same
+    seed and the same misbehaviour (its options mapped onto the link's: lags of one tick)."""
+    from visors_logic.adapters.isl import IslLink, LinkOptions
+
+    opts = LinkOptions(drop_probability=0.1, delay_probability=0.2, max_extra_delay_s=4, duplicate_probability=0.2,
+                       reorder_probability=0.2, outages=((100.0, 130.0),))
+    isl = IslLink(ir.Link(), MEMBERS, opts, seed=9)
+    link = Link(LinkConfig(latency_s=1.0, loss_probability=0.1, outages=[(100.0, 130.0)], duplicate_probability=0.2,
+                           duplicate_lag_s=1, reorder_probability=0.2, reorder_lag_s=1, delay_probability=0.2,
+                           max_extra_delay_s=4), MEMBERS, np.random.default_rng(9), allowed=ir.Link())
+    a, b = [], []
+    for t in range(300):
+        batch = [_soh(t)] + ([RoleSwitchCommand("dsc", t, seq=t)] if t % 7 == 0 else [])
+        isl.send(float(t), "dsc", batch)
+        link.send(float(t), "dsc", "osc", batch, True)
+        a += [(t, m) for m in isl.receive(float(t), "osc")]
+        b += [(t, m) for m in link.receive(float(t), "osc", True)]
+    assert a == b and len(a) > 200
+    assert isl.stats["dsc"] == link.stats("dsc")
+
+
+def test_a_scenario_may_ask_for_random_delays_where_the_spec_allows_them(spec, tmp_path):
+    import yaml
+
+    doc = yaml.safe_load(SCEN.read_text(encoding="utf-8"))
+    doc["link"] = {"latency_s": 1.0, "delay_probability": 0.3, "max_extra_delay_s": 4}
+    where = tmp_path / "delays.yaml"
+    where.write_text(yaml.safe_dump(doc, sort_keys=False), encoding="utf-8")
+    sc = load_scenario(where, spec)
+    sim = Simulation(dataclasses.replace(sc, dynamics="roe"), spec)
+    assert sim.link.c.delay_probability == 0.3 and not sim.link.predictable
+    result = sim.run()
+    assert sum(sim.link.delayed.values()) > 0
+    assert not [c.name for c in evaluate(result) if not c.passed]  # the same single handover holds
+    with pytest.raises(SpecError) as err:
+        load_scenario(where, dataclasses.replace(spec, link=ir.Link(delay=False, reorder=False, duplicate=False)))
+    line = next(i for i, x in enumerate(where.read_text().splitlines(), 1) if x.strip().startswith("delay_probability"))
+    assert f"{where}:{line}:" in err.value.render() and "may not delay" in err.value.render()

@@ -25,6 +25,19 @@ scenario gets the same refusal located at its ``link:`` key, scenario.py):
 * ``reorder_probability``: a message is held back 1 to ``reorder_lag_s`` ticks beyond the
   latency, so messages sent after it overtake it (``reorder``; holding it is a ``delay``).
 
+* ``delay_probability``: a message is held 1 to ``max_extra_delay_s`` ticks beyond the latency
+  (``delay``).
+
+At most ``capacity`` role messages are in flight per direction: one more is lost when the link
+may drop, held at the sender (and sent with the sender's next messages, oldest first) when it
+may only delay, and refused (:class:`LinkConfigError`: the sender broke the assumption the
+proofs made) when it may do neither.
+
+This is the one ISL model: the simulation's engine and the adapters
+(:class:`visors_logic.adapters.isl.IslLink`, the same link behind the adapters' option names)
+both run it. Payloads are opaque (the agents' messages, adapter data such as GNSS state packets
+or burn announcements); only role messages count against the capacity.
+
 All draws come from the simulation's seeded random stream, in sending order, so a scenario's
 misbehaviour is reproducible. Each direction's queue is kept ordered by delivery time (ties in
 sending order). What the receiver makes of an old or repeated message is the runtime's
@@ -60,10 +73,26 @@ class LinkConfig:
     duplicate_lag_s: float = 3.0
     reorder_probability: float = 0.0
     reorder_lag_s: float = 3.0
+    delay_probability: float = 0.0
+    max_extra_delay_s: float = 5.0
 
 
 #: The scenario ``link:`` keys of the seeded misbehaviour (LinkConfig fields of the same name).
-LINK_MISBEHAVIOUR = ("duplicate_probability", "duplicate_lag_s", "reorder_probability", "reorder_lag_s")
+LINK_MISBEHAVIOUR = ("duplicate_probability", "duplicate_lag_s", "reorder_probability", "reorder_lag_s",
+                     "delay_probability", "max_extra_delay_s")
+
+
+@dataclass
+class LinkStats:
+    """What the link did to one sender's messages."""
+
+    sent: int = 0
+    delivered: int = 0
+    lost: int = 0
+    duplicated: int = 0
+    delayed: int = 0
+    reordered: int = 0
+    held_for_capacity: int = 0
 
 
 def refusals(config: LinkConfig, allowed: ir.Link, tick_s: float = 1.0) -> list[tuple[str, str]]:
@@ -81,6 +110,12 @@ def refusals(config: LinkConfig, allowed: ir.Link, tick_s: float = 1.0) -> list[
     if config.reorder_probability > 0 and not (allowed.reorder and allowed.delay):
         out.append(("reorder_probability", "reordering holds a message back: the spec's link must allow "
                     "reorder and delay (assumptions.yaml link)"))
+    if config.delay_probability > 0 and not allowed.delay:
+        out.append(("delay_probability", "the spec's link may not delay (assumptions.yaml link.delay)"))
+    for key in ("loss_probability", "duplicate_probability", "reorder_probability", "delay_probability"):
+        p = getattr(config, key)
+        if not 0.0 <= p <= 1.0:
+            out.append((key, f"a link probability must be in [0, 1], got {p}"))
     return out
 
 
@@ -101,6 +136,9 @@ class Link:
         self.lost = {m: 0 for m in members}
         self.duplicated = {m: 0 for m in members}  # by sender
         self.reordered = {m: 0 for m in members}   # by sender: held back behind later messages
+        self.delayed = {m: 0 for m in members}     # by sender: held back (delay_probability)
+        self.held = {m: 0 for m in members}        # by sender: role messages held for capacity
+        self.backlog: dict[str, list] = {m: [] for m in members}  # keyed by receiver: (sender, message)
 
     @staticmethod
     def _put(q: deque, due: float, message) -> None:
@@ -118,7 +156,8 @@ class Link:
         """No random misbehaviour: what the link does follows from the schedule alone (event
         stepping may then fast-forward the periodic traffic, events.py)."""
         c = self.c
-        return c.loss_probability == 0.0 and c.duplicate_probability == 0.0 and c.reorder_probability == 0.0
+        return (c.loss_probability == 0.0 and c.duplicate_probability == 0.0 and c.reorder_probability == 0.0
+                and c.delay_probability == 0.0)
 
     def out(self, t: float) -> bool:
         for a, b in self.outages:
@@ -129,16 +168,30 @@ class Link:
         return False
 
     def send(self, t: float, sender: str, receiver: str, messages, sender_radio_ok: bool) -> None:
-        if not messages:
+        held = self.backlog[receiver]
+        if not messages and not held:
             return
+        if held:  # role messages held for capacity go first, oldest first (counted as sent already)
+            self.backlog[receiver] = []
         blocked = not sender_radio_ok or self.out(t)
         q = self.queues[receiver]
         keep = not self.allowed.drop and self.allowed.delay  # held back instead of lost
-        for m in messages:
-            self.sent[sender] += 1
+        for again, m in [(True, m) for _, m in held] + [(False, m) for m in messages]:
+            if not again:
+                self.sent[sender] += 1
             role = _is_role(m)
-            if role and sum(_is_role(x) for _, x in q) >= self.allowed.capacity and self.allowed.drop:
-                self.lost[sender] += 1  # more role messages in flight than the link holds
+            if role and sum(_is_role(x) for _, x in q) >= self.allowed.capacity:
+                # more role messages in flight than the link holds: lost, held at the sender, or
+                # (a link that may do neither) the sender broke the assumption the proofs made
+                if self.allowed.drop:
+                    self.lost[sender] += 1
+                elif self.allowed.delay:
+                    self.backlog[receiver].append((sender, m))
+                    self.held[sender] += not again
+                else:
+                    raise LinkConfigError(f"{sender} has more than {self.allowed.capacity} role messages in "
+                                          "flight and the spec's link may neither drop nor delay "
+                                          "(assumptions.yaml link)")
                 continue
             if blocked or (self.c.loss_probability > 0 and self.rng.random() < self.c.loss_probability):
                 if keep:
@@ -147,6 +200,9 @@ class Link:
                 self.lost[sender] += 1
                 continue
             due = t + self.delay
+            if self.c.delay_probability > 0 and self.rng.random() < self.c.delay_probability:
+                due += self._lag(math.floor(self.c.max_extra_delay_s))
+                self.delayed[sender] += 1
             if self.c.reorder_probability > 0 and self.rng.random() < self.c.reorder_probability:
                 due += self._lag(self.c.reorder_lag_s)
                 self.reordered[sender] += 1
@@ -168,8 +224,19 @@ class Link:
                 break  # kept in order until the link can deliver
             _, m = q.popleft()
             if blocked:
-                self.lost[m.sender] = self.lost.get(m.sender, 0) + 1
+                sender = getattr(m, "sender", None) or self._other(receiver)
+                self.lost[sender] = self.lost.get(sender, 0) + 1
             else:
                 out.append(m)
                 self.delivered[receiver] += 1
         return out
+
+    def _other(self, member: str) -> str:
+        """The sender of a two-member link's messages to ``member`` (for payloads that do not name it)."""
+        return next((m for m in self.sent if m != member), member)
+
+    def stats(self, sender: str) -> LinkStats:
+        """What the link did to ``sender``'s messages so far."""
+        receiver = self._other(sender)
+        return LinkStats(self.sent[sender], self.delivered.get(receiver, 0), self.lost.get(sender, 0),
+                         self.duplicated[sender], self.delayed[sender], self.reordered[sender], self.held[sender])

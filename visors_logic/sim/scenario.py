@@ -110,7 +110,9 @@ SCHEMA: dict[str, Any] = {
                                 "duplicate_probability": {"type": "number", "minimum": 0, "maximum": 1},
                                 "duplicate_lag_s": {"type": "number", "minimum": 1, "maximum": 600},
                                 "reorder_probability": {"type": "number", "minimum": 0, "maximum": 1},
-                                "reorder_lag_s": {"type": "number", "minimum": 1, "maximum": 600}}},
+                                "reorder_lag_s": {"type": "number", "minimum": 1, "maximum": 600},
+                                "delay_probability": {"type": "number", "minimum": 0, "maximum": 1},
+                                "max_extra_delay_s": {"type": "number", "minimum": 1, "maximum": 600}}},
         "gnc": {"type": "object", "additionalProperties": False,
                 "properties": {k: _num for k in (
                     "transfer_orbits", "science_orbits", "lead_s", "standby_deadband_m", "science_deadband_m",
