@@ -73,6 +73,12 @@ def run_paths(paths: list[Path], json_out: bool = False, check: bool = False, ou
               f"{result.wall_s:.1f} s): RMS formation error {s['rms_formation_error_m']:.3f} m (from the "
               f"centre each member holds {s['rms_local_error_m']:.3f} m), mean delta-v "
               f"{s['mean_fuel_m_s'] * 1000:.2f} mm/s, {sum(s['firings'])} firings", file=text)
+        if result.logic is not None:
+            lg = result.logic
+            regimes = sorted({m["regime"] for m in lg["members"]})
+            print(f"  spec {lg['spec']}: {c.n} Agents x {lg['agent_ticks']} ticks ({result.logic_wall_s:.1f} s), "
+                  f"{lg['diagnosis_changes']} diagnosis changes, {lg['fr_decisions']} FR decisions, "
+                  f"{len(s.get('exclusions', []))} exclusions; regimes now: {', '.join(regimes)}", file=text)
         for name, good, detail in checks:
             print(f"  {'PASS' if good else 'FAIL'}  {name}: {detail}", file=text)
         report.append({**s, "passed": passed, "checks": [{"name": n, "passed": g, "detail": d} for n, g, d in checks]})

@@ -30,15 +30,21 @@ Keys (all but ``kind``, ``name``, ``duration_s``, ``spacecraft`` optional)::
     filter: {noise_n: 20.0e-6}
     faults: [{member: 3, at_s: 600, what: no_correction | stuck_thrusters}]
     monitor: {factor: 1.5, grace_s: 600, persistence_s: 120, window: 10}
-    response: none | exclude               # exclude: an observer drops a member its monitor flags
+    response: none | exclude | spec        # exclude: an observer drops a member its monitor flags
+    spec: ../../spec/aff5                  # every member hosts this spec's Agent (path from this file)
     expect: {max_rms_formation_error_m: 1.0, max_mean_fuel_m_s: 0.05, max_centre_spread_m: 0.5,
              faults_detected_within_s: 3600, no_false_alarms: true, formation_breaks: false,
              no_false_exclusions: true, max_rms_healthy_error_m: 1.0}
 
 ``response: exclude`` (see :mod:`.sim`) makes ``formation_breaks`` read the centre cost over
 the members each observer still uses; ``no_false_exclusions`` (no healthy observer excluded a
-healthy member) needs it. ``max_rms_healthy_error_m``: the RMS over the members without a
-fault of their true error from their own centralised centre.
+healthy member) needs it. ``spec``: every member hosts one runtime Agent of that spec
+(:mod:`.logic`; a directory that ``visors-logic check`` accepts, with as many spacecraft as
+``spacecraft`` and a channel of ``meaning: remote_execution``); ``response: spec`` (the default
+with a spec) excludes a remote when the status the spec's roles.yaml ``exclusion`` names is
+lost in the observer's diagnosis (same effect on the cost as ``exclude``).
+``max_rms_healthy_error_m``: the RMS over the members without a fault of their true error from
+their own centralised centre.
 """
 from __future__ import annotations
 
@@ -103,7 +109,8 @@ SCHEMA: dict[str, Any] = {
         "monitor": {"type": "object", "additionalProperties": False, "properties": {
             "factor": _pos, "grace_s": _nonneg, "persistence_s": _nonneg,
             "window": {"type": "integer", "minimum": 1, "maximum": 1000}}},
-        "response": {"enum": ["none", "exclude"]},
+        "response": {"enum": ["none", "exclude", "spec"]},
+        "spec": {"type": "string", "minLength": 1},
         "expect": {"type": "object", "additionalProperties": False, "properties": {
             "max_rms_formation_error_m": _pos, "max_mean_fuel_m_s": _pos, "max_centre_spread_m": _pos,
             "faults_detected_within_s": _pos, "no_false_alarms": {"type": "boolean"},
@@ -238,9 +245,13 @@ def load(path: str | Path) -> FleetScenario:
         out.append(Diagnostic(aff_.at("period_s") if "period_s" in aff_ else data.at("tick_s"),
                               f"the AFF period {aff_period} s is not a whole number of ticks of {tick} s",
                               "make aff.period_s a multiple of tick_s"))
-    response = data.get("response", "none")
+    response = data.get("response", "spec" if "spec" in data else "none")
+    spec = _spec(path, data, n, out)
+    if response == "spec" and "spec" not in data:
+        out.append(Diagnostic(data.at("response"), "response: spec needs a spec whose Agents decide",
+                              "add 'spec: <directory>' (e.g. ../../spec/aff5), or use 'response: exclude'"))
     exp_ = _sub(data, "expect")
-    if "no_false_exclusions" in exp_ and response != "exclude":
+    if "no_false_exclusions" in exp_ and response == "none":
         out.append(Diagnostic(exp_.at("no_false_exclusions"), "no_false_exclusions needs a response that excludes",
                               "add 'response: exclude', or remove the expectation"))
     if out:
@@ -263,10 +274,41 @@ def load(path: str | Path) -> FleetScenario:
         monitor=MonitorConfig(factor=float(mon.get("factor", 1.5)), grace_s=float(mon.get("grace_s", 600.0)),
                               persistence_s=float(mon.get("persistence_s", 120.0)),
                               window=int(mon.get("window", 10))),
-        response=response,
+        response=response, spec=spec,
         seed=int(data.get("seed", 1)), name=data["name"])
     return FleetScenario(data["name"], str(path), cfg, dict(data.get("expect", {}) or {}),
                          data.get("description", ""))
+
+
+def _spec(path: Path, data: Node, n: int, out: list[Diagnostic]):
+    """The IR of the scenario's ``spec`` (None without one, or when it cannot host the fleet:
+    each reason a located error at the ``spec`` key)."""
+    if "spec" not in data:
+        return None
+    from ..errors import BadInput
+    from ..spec.load import load_spec
+    from .logic import requirements
+
+    where = data.at("spec")
+    root = (path.parent / data["spec"]).resolve()
+    if not root.is_dir():
+        out.append(Diagnostic(where, f"spec directory {data['spec']!r} ({root}) does not exist",
+                              "give the spec directory relative to this scenario file, e.g. ../../spec/aff5"))
+        return None
+    try:
+        spec = load_spec(root)
+    except BadInput as exc:
+        diags = getattr(exc, "diagnostics", [])
+        first = f"{diags[0].location}: {diags[0].message}" if diags else str(exc)
+        out.append(Diagnostic(where, f"the spec {data['spec']!r} is not valid ({len(diags) or 1} problem(s); "
+                              f"the first: {first})", f"run visors-logic check {root}"))
+        return None
+    problems = requirements(spec, n)
+    for p in problems:
+        out.append(Diagnostic(where, f"the spec {data['spec']!r} cannot host this fleet: {p}",
+                              "use a spec with one spacecraft per fleet member (spec/aff5, spec/aff16) "
+                              "that extends spec/visors's monitors"))
+    return None if problems else spec
 
 
 def evaluate(sc: FleetScenario, result: FleetResult) -> list[tuple[str, bool, str]]:

@@ -51,6 +51,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -106,7 +107,10 @@ class FleetConfig:
     crtbp_order: int = DEFAULT_ORDER
     faults: list[Fault] = field(default_factory=list)
     monitor: MonitorConfig = field(default_factory=MonitorConfig)
-    response: str = "none"  # | exclude: an observer drops a flagged remote from its centre (sticky)
+    response: str = "none"  # | exclude: an observer drops a flagged remote from its centre (sticky) | spec
+    # the spec whose runtime Agent every member hosts (an ir.Spec with ``n`` spacecraft; None:
+    # no member logic in the loop), see :mod:`.logic`; ``response: spec`` excludes by its diagnoses
+    spec: Any = None
     seed: int = 1
     name: str = "fleet"
 
@@ -155,6 +159,9 @@ class FleetResult:
     # (epochs, N) |x_j - r_j - c_h|, c_h the true centralised centre of the members without a
     # fault in ``config.faults`` (the formation the healthy members can keep)
     healthy_err: np.ndarray | None = None
+    # the members' spec logic (config.spec): :meth:`.logic.FleetLogic.summary`, and its wall time
+    logic: dict | None = None
+    logic_wall_s: float = 0.0
 
     def healthy(self) -> np.ndarray:
         faulty = {f.member for f in self.config.faults}
@@ -192,6 +199,7 @@ class FleetResult:
             "formation_break_s": _nanmin(self.monitor.break_first[healthy]),
             "filter_updates": self.filter_updates,
             **(self._response_summary(healthy) if c.response != "none" else {}),
+            **({"logic": self.logic, "logic_wall_s": round(self.logic_wall_s, 3)} if self.logic is not None else {}),
         }
 
     def _response_summary(self, healthy: np.ndarray) -> dict:
@@ -205,6 +213,24 @@ class FleetResult:
 def _nanmin(x: np.ndarray) -> float:
     x = x[~np.isnan(x)]
     return float(x.min()) if len(x) else float("nan")
+
+
+def _exclude(flags: np.ndarray, t: float, excluded_at: np.ndarray, base_mask: np.ndarray,
+             others: np.ndarray) -> bool:
+    """Observer i excludes member j at ``t`` where ``flags[i, j]`` (N, N) and j is not excluded
+    yet (sticky), unless that would leave i no remote in its centre. True if one was made."""
+    rows = np.arange(len(others))[:, None]
+    still = np.isnan(excluded_at[rows, others])  # (N, N-1): not yet excluded
+    flagged = flags[rows, others] & still
+    if not flagged.any():
+        return False
+    new_mask = base_mask & still & ~flagged
+    made = False
+    for obs in np.flatnonzero(flagged.any(axis=1)):
+        if new_mask[obs].any():  # never exclude an observer's last remote
+            excluded_at[obs, others[obs][flagged[obs]]] = t
+            made = True
+    return made
 
 
 def _schedules(cfg: FleetConfig, refs: np.ndarray, a: np.ndarray, q: np.ndarray, r: np.ndarray) -> list[list[int]]:
@@ -314,8 +340,22 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
     rec_t, rec_err, rec_est, rec_spread, rec_cost = [], [], [], [], []
     rec_loc, rec_cerr, rec_herr = [], [], []
     exclude = cfg.response == "exclude"
-    if cfg.response not in ("none", "exclude"):
-        raise ValueError(f"unknown response {cfg.response!r} (none | exclude)")
+    if cfg.response not in ("none", "exclude", "spec"):
+        raise ValueError(f"unknown response {cfg.response!r} (none | exclude | spec)")
+    logic = None
+    fd_period = 1.0
+    fd_next = 1  # the next Agent tick is at fd_next * fd_period
+    if cfg.spec is not None:
+        from .logic import FleetLogic
+        fd_period = float(cfg.spec.fd_period_s)
+        logic = FleetLogic(cfg.spec, n)
+        logic.bring_up(0.0)
+        ok_before = np.ones((n, n), dtype=bool)
+    elif cfg.response == "spec":
+        raise ValueError("response: spec needs a spec (FleetConfig.spec)")
+    by_spec = cfg.response == "spec"
+    centre_cost_over_used = exclude or by_spec
+    logic_wall = 0.0
     excluded_at = np.full((n, n), np.nan)  # observer i excluded member j at (nan: not)
     base_mask = np.ones((n, n_remote), dtype=bool) if mask is None else mask.copy()
     use = np.ones((n, n_remote))  # the remotes in each member's Eq. 13 cost
@@ -323,8 +363,28 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
     updates = 0
     truth_wall = 0.0
     epoch = 0
-    for k in range(total_ticks):
+    for k in range(total_ticks + 1):
         t = k * cfg.tick_s
+        if logic is not None:
+            # every member's Agent at each FD time of the tick that ended at t, after its AFF
+            # epoch (if one ended at t): FD on the correction monitor's verdicts, FR, roles
+            # (.logic). An FD time inside the tick reads the verdicts that held during it.
+            tl = time.perf_counter()
+            ok_now = ~(mon.div_alarm | mon.nis_alarm)
+            while fd_next * fd_period <= t + 1e-9:
+                t_fd = fd_next * fd_period
+                logic.tick(t_fd, ok_now if t_fd > t - 1e-9 else ok_before)
+                fd_next += 1
+                if by_spec and _exclude(logic.lost, t_fd, excluded_at, base_mask, others):
+                    keep = np.isnan(excluded_at[rows[:, None], others])
+                    mask = base_mask & keep
+                    use = keep.astype(float)
+                    n_used = mask.sum(axis=1)
+                    ctrl.authority = own_authority(cfg.weighting, q_of, n_used, n_remote)
+            ok_before = ok_now
+            logic_wall += time.perf_counter() - tl
+        if k == total_ticks:
+            break
         while faults and faults[0].at_s <= t:
             f = faults.pop(0)
             if f.kind == "no_correction":
@@ -378,24 +438,17 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
         xs = x.reshape(n, n_remote, s)
         rerr = (xc[:, None, :] - (xs - r_remote))[:, :, :dim]  # e_ji (Eq. 15)
         eloc = e[:, :dim]
-        if exclude:
+        if centre_cost_over_used:
             costs = (eloc * eloc).sum(axis=1) + ((rerr * rerr).sum(axis=2) * use).sum(axis=1)
         else:
             costs = (eloc * eloc).sum(axis=1) + (rerr * rerr).sum(axis=(1, 2))  # Eq. 13, unweighted
         mon.observe(te, others, rerr, costs, targets_k, nis_k)
-        if exclude:
-            still = np.isnan(excluded_at[rows[:, None], others])  # (N, N-1): not yet excluded
-            flagged = (mon.div_alarm | mon.nis_alarm)[rows[:, None], others] & still
-            if flagged.any():
-                new_mask = base_mask & still & ~flagged
-                for obs in np.flatnonzero(flagged.any(axis=1)):
-                    if new_mask[obs].any():  # never exclude an observer's last remote
-                        excluded_at[obs, others[obs][flagged[obs]]] = te
-                keep = np.isnan(excluded_at[rows[:, None], others])
-                mask = base_mask & keep
-                use = keep.astype(float)
-                n_used = mask.sum(axis=1)
-                ctrl.authority = own_authority(cfg.weighting, q_of, n_used, n_remote)
+        if exclude and _exclude(mon.div_alarm | mon.nis_alarm, te, excluded_at, base_mask, others):
+            keep = np.isnan(excluded_at[rows[:, None], others])
+            mask = base_mask & keep
+            use = keep.astype(float)
+            n_used = mask.sum(axis=1)
+            ctrl.authority = own_authority(cfg.weighting, q_of, n_used, n_remote)
         centres = pos + xc[:, :dim]
         est = np.sqrt(np.mean((xs[:, :, :dim] - (pos[others] - pos[:, None, :])) ** 2, axis=(1, 2)))
         c_true = (pos - refs_p).mean(axis=0)
@@ -419,4 +472,5 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
     return FleetResult(cfg, np.array(rec_t), np.array(rec_err), np.array(rec_est), np.array(rec_spread),
                        np.array(rec_cost), fuel, ctrl.firings.copy(), mon, schedules, updates,
                        time.perf_counter() - wall0, truth_wall, np.array(rec_loc), np.array(rec_cerr),
-                       excluded_at, np.array(rec_herr))
+                       excluded_at, np.array(rec_herr), logic.summary() if logic is not None else None,
+                       logic_wall)
