@@ -49,7 +49,7 @@ from ..runtime import messages as _messages
 from ..runtime.agent import Agent
 from ..runtime.messages import Message, RoleSwitchCommand, ShutdownNotice, StateOfHealth, carries_role
 from ..runtime.state import AgentState, GroundCommand, StepOutputs
-from ..runtime.step import Runtime
+from ..runtime.step import Recording, Runtime
 from ..spec import ir
 from ..spec.observables import link_directions
 
@@ -170,44 +170,28 @@ class Recorder:
     ``decides``: [(arguments, Decision)]; ``fires``: [(arguments, (None, None, edge taken))]
     with ``origin`` and ``trigger`` among the arguments; ``steps``: the definition's steps run
     (before, inputs, outputs). Each is collected over every ``Runtime.step`` call since
-    :meth:`clear` (a member of more than two makes one call per changed pair in a tick; the
-    runtime itself keeps only its last call's)."""
+    :meth:`clear` (a member of more than two makes one call per changed pair in a tick), through
+    the runtime's :class:`~visors_logic.runtime.step.Recording`."""
 
     def __init__(self, runtime: Runtime):
         self.runtime = runtime
-        runtime.recording = True
-        self._decides: list = []
-        self._fires: list = []
-        self._steps: list = []
-        original = runtime.step
-
-        def step(state, inputs, sender=""):
-            # a quiet step returns before resetting the runtime's lists: start each call empty
-            runtime.recorded_decides, runtime.recorded_fires, runtime.recorded_steps = [], [], []
-            try:
-                return original(state, inputs, sender)
-            finally:
-                self._decides += runtime.recorded_decides
-                self._fires += runtime.recorded_fires
-                self._steps += runtime.recorded_steps
-
-        runtime.step = step  # type: ignore[method-assign]  # this world's own instance only
+        self.recording = Recording()
+        runtime.recorder = self.recording
 
     @property
     def decides(self) -> list[tuple[dict, Any]]:
-        return self._decides
+        return self.recording.decides
 
     @property
     def fires(self) -> list[tuple[dict, Any]]:
-        return [({"origin": origin, "trigger": t.trigger}, (None, None, t)) for origin, t in self._fires]
+        return [({"origin": origin, "trigger": t.trigger}, (None, None, t)) for origin, t in self.recording.fires]
 
     @property
     def steps(self) -> list:
-        return self._steps
+        return self.recording.steps
 
     def clear(self) -> None:
-        self.runtime.recorded_decides, self.runtime.recorded_fires, self.runtime.recorded_steps = [], [], []
-        self._decides, self._fires, self._steps = [], [], []
+        self.recording.clear()
 
 
 # ---------------------------------------------------------------- one tick of one member

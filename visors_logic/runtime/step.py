@@ -31,6 +31,7 @@ proved with Z3 for every spec the tests load (tests/verify/test_one_semantics.py
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
 
 from ..errors import BadInput
 from ..semantics.member import NONE, MemberEncoding, app_status, mode_response_triggers
@@ -55,6 +56,23 @@ def _role_message_for(message, me: str) -> bool:
 
 class RuntimeBuildError(BadInput, ValueError):
     """The spec lacks something the runtime needs (reported before any machine runs)."""
+
+
+@dataclass
+class Recording:
+    """What a Runtime's steps did, for a tool that watches it (the fuzz's recorder): the FR calls
+    as (arguments, Decision), the mode edges as (origin, edge), and every step of the definition
+    as (state before, inputs, outputs), the values prove's step properties read. Appended to by
+    every ``Runtime.step`` while attached (``runtime.recorder = Recording()``); cleared by its owner."""
+
+    decides: list[tuple[dict, Decision]] = field(default_factory=list)
+    fires: list[tuple[str, ir.ModeTransition]] = field(default_factory=list)
+    steps: list[tuple[dict, dict, dict]] = field(default_factory=list)
+
+    def clear(self) -> None:
+        self.decides.clear()
+        self.fires.clear()
+        self.steps.clear()
 
 
 class Runtime:
@@ -91,14 +109,9 @@ class Runtime:
         self.auto_switch = fr.auto_switch
         self.auto_guard = E.compile_python(fr.auto_switch.when) if fr.auto_switch else None
         d = self.member.d
-        # Instrumentation (the fuzz's recorder): with ``recording`` on, each step leaves the FR
-        # calls it made, as (arguments, Decision), and the mode edges it took, as (origin, edge).
-        self.recording = False
-        self.recorded_decides: list[tuple[dict, Decision]] = []
-        self.recorded_fires: list[tuple[str, ir.ModeTransition]] = []
-        # ... and every step of the definition it ran: (state before, inputs, outputs), the
-        # values prove's step properties read (so fuzz evaluates prove's own definitions)
-        self.recorded_steps: list[tuple[dict, dict, dict]] = []
+        # Instrumentation (the fuzz's recorder): with a Recording attached, every step appends
+        # to it what it did; its owner clears it (the runtime never does).
+        self.recorder: Recording | None = None
         self._ground = frozenset(d.ground[1:])
         self._events = frozenset(d.events[1:])
 
@@ -154,16 +167,16 @@ class Runtime:
         messages: list = []
         decision: Decision | None = None
         self.ops.log = log
-        if self.recording:
-            self.recorded_decides, self.recorded_fires, self.recorded_steps = [], [], []
-            self.ops.fires = self.recorded_fires
+        rec = self.recorder
+        if rec is not None:
+            self.ops.fires = rec.fires
         try:
             s = self.to_model(state)
             for inp in self.substeps(inputs, log, sender):
                 before = s
                 s, out = self.member.step(s, inp)
-                if self.recording:
-                    self.recorded_steps.append((before, inp, out))
+                if rec is not None:
+                    rec.steps.append((before, inp, out))
                 stopping, delegating, notice_epoch = out["notice"]
                 valid, epoch, is_flag = out["send"]
                 # addressed to the pair's remote (more than two members), unless roles.yaml
@@ -176,8 +189,8 @@ class Runtime:
                                     else RoleSwitchCommand(sender, int(epoch), to=to))
                 if out["fr_ran"]:
                     decision = self._decision(out["decision"], out["fr_regime"], s)
-                    if self.recording:
-                        self.recorded_decides.append((out["fr_args"], decision))
+                    if rec is not None:
+                        rec.decides.append((out["fr_args"], decision))
                     if decision.level is not None:
                         log.append(f"FR {decision.level}: {decision.reason}")
                     elif decision.gated:
