@@ -13,10 +13,13 @@ import time
 import pytest
 
 from visors_logic.campaign.executor import run_task
+from visors_logic.campaign.model import load_campaign
 from visors_logic.campaign.sampling import latent, scenario, values
 from visors_logic.cli import main
 
-from .conftest import REPO, SMALL, comparable
+from .conftest import HERE, REPO, SMALL, comparable
+
+FLEET_SMALL = HERE / "campaigns" / "fleet_small.yaml"
 
 
 def _rows(db) -> list[int]:
@@ -33,10 +36,12 @@ def _rows(db) -> list[int]:
 
 
 @pytest.mark.slow
-def test_kill_9_mid_campaign_then_resume_runs_each_run_exactly_once(tmp_path, small):
+@pytest.mark.parametrize("campaign_file", [SMALL, FLEET_SMALL], ids=["visors", "fleet"])
+def test_kill_9_mid_campaign_then_resume_runs_each_run_exactly_once(tmp_path, campaign_file):
+    small = load_campaign(campaign_file)
     out = tmp_path / "out"
     db = out / "results.sqlite"
-    cmd = [sys.executable, "-m", "visors_logic.cli", "-q", "campaign", str(SMALL), "--out", str(out),
+    cmd = [sys.executable, "-m", "visors_logic.cli", "-q", "campaign", str(campaign_file), "--out", str(out),
            "--workers", "1"]
     proc = subprocess.Popen(cmd, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
@@ -56,8 +61,8 @@ def test_kill_9_mid_campaign_then_resume_runs_each_run_exactly_once(tmp_path, sm
     assert 3 <= len(before) < small.runs, "the kill must land mid-campaign"
     assert not (out / "summary.json").exists()
     # a second start without --resume is refused (the store is not silently overwritten)
-    assert main(["-q", "campaign", str(SMALL), "--out", str(out), "--workers", "1"]) == 2
-    code = main(["-q", "campaign", str(SMALL), "--out", str(out), "--workers", "1", "--resume"])
+    assert main(["-q", "campaign", str(campaign_file), "--out", str(out), "--workers", "1"]) == 2
+    code = main(["-q", "campaign", str(campaign_file), "--out", str(out), "--workers", "1", "--resume"])
     assert code in (0, 1)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["runs_total"] == summary["runs_done"] == small.runs
@@ -71,11 +76,11 @@ def test_kill_9_mid_campaign_then_resume_runs_each_run_exactly_once(tmp_path, sm
     alone = []
     for i in range(small.runs):
         u = latent(small, i)
-        alone.append(run_task((str(small.spec_dir), scenario(small, u, i), i,
+        alone.append(run_task((str(small.spec_dir or ""), scenario(small, u, i), i,
                                {k: (v if isinstance(v, (bool, int, str)) else float(v))
                                 for k, v in values(small, u).items()})))
     assert comparable(records) == comparable(json.loads(json.dumps(alone, default=float)))
     assert sum(summary["outcomes"].values()) == small.runs
     # resuming a finished campaign runs nothing more
-    assert main(["-q", "campaign", str(SMALL), "--out", str(out), "--resume"]) == code
+    assert main(["-q", "campaign", str(campaign_file), "--out", str(out), "--resume"]) == code
     assert json.loads((out / "summary.json").read_text())["runs_this_invocation"] == 0

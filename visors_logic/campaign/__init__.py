@@ -10,6 +10,8 @@ One module per concept:
 * :mod:`.executor` where runs execute: in process, a local process pool, or a Dask cluster;
 * :mod:`.stats`    Wilson intervals, histograms, summary.json;
 * :mod:`.report`   PNGs and one self-contained HTML page;
+* :mod:`.fleet`    campaigns over seed-002 fleet scenarios (``kind: fleet`` bases): what varies,
+  the runs' scenarios, outcome classes and detection / false-alarm statistics;
 * :mod:`.falsify`  CMA-ES search for the run that minimises a robustness objective;
 * :mod:`.command`  ``visors-logic campaign`` and ``visors-logic falsify``.
 """

@@ -8,6 +8,8 @@ every run done exactly once. At the end: ``DIR/summary.json``, ``DIR/report.html
 ``DIR/report/``) and ``DIR/runs/<index>.yaml`` for every run that did not pass (and the ten worst), each a scenario
 ``visors-logic sim`` replays alone (``--write-runs 3,17`` writes chosen ones on demand).
 Exit 0 when every run passed, 1 when some did not (a finding), 2 for a bad campaign file.
+A campaign whose base is a fleet scenario (``kind: fleet``) runs the same way (fleet.py); its
+runs replay as fleet scenarios. ``falsify`` is for VISORS campaigns (exit 2 on a fleet one).
 
 ``falsify CAMPAIGN.yaml --objective NAME --budget N --out DIR`` searches the campaign's space
 for the run that minimises the objective (falsify.py) and writes ``DIR/worst.yaml`` and
@@ -64,8 +66,20 @@ def _validated(path: Path):
     from .sampling import run_scenario_dict, scenario_yaml
 
     campaign = load_campaign(path)
-    spec = _spec(str(campaign.spec_dir))
     import tempfile
+
+    if campaign.kind == "fleet":
+        from ..fleet.scenario import load
+        with tempfile.TemporaryDirectory(prefix="visors-campaign-") as tmp:
+            where = Path(tmp) / "run0.yaml"
+            where.write_text(scenario_yaml(run_scenario_dict(campaign, 0), campaign, where), encoding="utf-8")
+            try:
+                load(where)
+            except SpecError as exc:
+                raise CampaignError([Diagnostic(path_loc(path), f"run 0 is not a valid fleet scenario: {d.message}",
+                                                d.hint) for d in exc.diagnostics]) from None
+        return campaign
+    spec = _spec(str(campaign.spec_dir))
 
     from ..sim.scenario import load_scenario
     with tempfile.TemporaryDirectory(prefix="visors-campaign-") as tmp:
@@ -144,8 +158,10 @@ def cmd_campaign(args) -> int:
     quiet = bool(getattr(args, "quiet", False))
     if args.check:
         if not quiet:
+            what = (f"fleet of {campaign.base['spacecraft']} spacecraft" if campaign.kind == "fleet"
+                    else f"spec {campaign.spec_dir}")
             print(f"{args.campaign}: campaign {campaign.name!r} is valid: {campaign.runs} runs, "
-                  f"{campaign.dims} latent parameters, spec {campaign.spec_dir}")
+                  f"{campaign.dims} latent parameters, {what}")
         return EXIT_OK
     if args.out is None:
         raise UsageError("campaign needs --out DIR (the results directory)")
@@ -164,7 +180,7 @@ def cmd_campaign(args) -> int:
         raise
     done = store.done()
     todo = [i for i in range(runs) if i not in done]
-    spec_dir = str(campaign.spec_dir)
+    spec_dir = str(campaign.spec_dir) if campaign.spec_dir is not None else ""
 
     def tasks():
         for i in todo:
@@ -224,6 +240,10 @@ def cmd_falsify(args) -> int:
     _positive(args.budget, "--budget")
     _positive(args.popsize, "--popsize")
     campaign = _validated(args.campaign)
+    if campaign.kind == "fleet":
+        raise UsageError(f"{args.campaign}: falsify searches VISORS campaigns (its objectives are the pair's "
+                         "separations and the both-active margin); run this fleet campaign with "
+                         "`visors-logic campaign`")
     result = falsify.search(campaign, args.objective, args.budget, args.workers, args.scheduler,
                             popsize=args.popsize, quiet=bool(getattr(args, "quiet", False)))
     best = falsify.save(campaign, result, args.out)

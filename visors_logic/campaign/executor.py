@@ -1,7 +1,8 @@
 """Where a campaign's runs execute: in this process, a local process pool, or a Dask cluster.
 
 A task is plain data -- (spec directory, scenario mapping, index, drawn parameters) -- and its
-result is the run's record (outcome.record), so the same :func:`run_task` runs unchanged in
+result is the run's record (outcome.record; for a ``kind: fleet`` scenario fleet.record, the
+spec directory unused), so the same :func:`run_task` runs unchanged in
 this process, in a pool worker and on a Dask worker, and the three give the same records for
 the same seeds (tests/campaign/test_dask.py). Each worker loads a spec once and keeps it.
 
@@ -56,6 +57,8 @@ def run_task(task: Task) -> dict:
     from . import outcome
 
     spec_dir, sc, index, params = task
+    if sc.get("kind") == "fleet":
+        return run_fleet_task(task)
     try:
         spec = _spec(spec_dir)
         with tempfile.TemporaryDirectory(prefix="visors-campaign-") as tmp:
@@ -72,6 +75,28 @@ def run_task(task: Task) -> dict:
         return outcome.record(result, checks, index, sc, params, buffer_s)
     except Exception as exc:  # recorded, reported in the summary; the campaign goes on
         return outcome.crashed(index, sc, params, exc)
+
+
+def run_fleet_task(task: Task) -> dict:
+    """Run one fleet scenario (``kind: fleet``) of a campaign: the scenario written to a file and
+    read by the fleet loader (fleet.scenario.load, as ``visors-logic sim`` reads a replay), run
+    by the fleet loop (fleet.sim.run), its expectations evaluated; a crash is a record too."""
+    import yaml
+
+    from ..fleet.scenario import evaluate, load
+    from ..fleet.sim import run
+    from . import fleet
+
+    _, sc, index, params = task
+    try:
+        with tempfile.TemporaryDirectory(prefix="visors-campaign-") as tmp:
+            path = Path(tmp) / f"{sc['name']}.yaml"
+            path.write_text(yaml.dump(dict(sc), Dumper=_DUMPER, sort_keys=False), encoding="utf-8")
+            scenario = load(path)
+        result = run(scenario.config)
+        return fleet.record(result.summary(), evaluate(scenario, result), index, sc, params)
+    except Exception as exc:  # recorded, reported in the summary; the campaign goes on
+        return fleet.crashed(index, sc, params, exc)
 
 
 class Serial:

@@ -22,6 +22,12 @@ distributions of what varies (``vary:``)::
       bus_exit_warnings: {probability: 0.1, spacecraft: {choice: [dsc, osc]},
                           at_s: {uniform: [600, 9000]}, warning_s: {uniform: [120, 600]}}
 
+A base that is a fleet scenario (``kind: fleet``, scenarios/aff/) makes a fleet campaign: the
+same keys, with a fleet's ``vary:`` (faults by member, kind, time and count; AFF noise; monitor,
+controller and formation parameters; the response) -- see fleet.py. The keys of one kind of
+campaign are refused, where they are written, on a base of the other kind. A fleet campaign
+needs no spec; a ``spec:`` (the campaign's or the fleet scenario's own) is passed to its runs.
+
 A value is a constant or a distribution: ``{uniform: [lo, hi]}``, ``{loguniform: [lo, hi]}``,
 ``{normal: [mean, sigma], min: .., max: ..}`` (continuous), ``{integer: [lo, hi]}``,
 ``{choice: [a, b, ...], weights: [...]}`` (discrete).
@@ -119,7 +125,7 @@ SCHEMA: dict[str, Any] = {
 
 FAULT_KEYS: tuple[str, ...] = tuple(FAULT["properties"])  # type: ignore[arg-type]
 CONTINUOUS = ("uniform", "loguniform", "normal")
-DISCRETE = ("integer", "choice", "occurs", "seed")
+DISCRETE = ("integer", "choice", "occurs", "seed", "pick")
 
 
 @dataclass(frozen=True)
@@ -127,7 +133,7 @@ class Param:
     """One coordinate of the latent vector: where its value goes and how u maps to it."""
 
     name: str            # e.g. "faults[0].at_s", "link_outages[1].occurs", "seed"
-    kind: str            # uniform | loguniform | normal | integer | choice | occurs | seed
+    kind: str            # uniform | loguniform | normal | integer | choice | occurs | seed | pick
     args: tuple = ()
     loc: Location = field(default=Location("<campaign>"), compare=False)
 
@@ -158,6 +164,8 @@ class Param:
             return u < a[0]
         if k == "seed":
             return int(u * 2**31)
+        if k == "pick":  # u itself: the sampler picks among what is left (fleet.py: a healthy member)
+            return u
         raise AssertionError(k)
 
 
@@ -169,12 +177,13 @@ class Campaign:
     seed: int
     base_file: str
     base: dict           # the base scenario, with ``set`` applied (plain data)
-    spec_dir: Path
+    spec_dir: Path | None  # None: a fleet campaign without a spec
     vary: dict           # the ``vary`` mapping (plain data)
     expect: dict | None
     params: list[Param]
     text_sha256: str
     description: str = ""
+    kind: str = "visors"  # | fleet (the base is a kind: fleet scenario; campaign/fleet.py)
 
     @property
     def dims(self) -> int:
@@ -185,7 +194,7 @@ class Campaign:
         """Identifies the runs this campaign defines (its file, its base scenario and spec)."""
         h = hashlib.sha256(self.text_sha256.encode())
         h.update(Path(self.base_file).read_bytes())
-        for f in sorted(self.spec_dir.glob("*.yaml")):
+        for f in sorted(self.spec_dir.glob("*.yaml")) if self.spec_dir is not None else ():
             h.update(f.name.encode())
             h.update(f.read_bytes())
         return h.hexdigest()[:16]
@@ -383,39 +392,54 @@ def load_campaign(path: str | Path) -> Campaign:
     for loc, value, where in nonfinite(data):
         out.error(loc, f"{where} is {value!r}, not a finite number", "write a finite number")
     out.raise_if_any()
-    _check_schema(data, SCHEMA, out)
+    base_doc = None
+    if isinstance(data.get("base"), str):  # the base first: its kind decides what may vary
+        base_path = path.parent / str(data["base"])
+        if not base_path.is_file():
+            out.error(data.at("base"), f"the base scenario {data['base']!r} is not found (looked for {base_path})",
+                      "write 'base:' relative to the campaign file")
+            out.raise_if_any()
+        base_doc = read_document(base_path)
+        if base_doc.get("kind") not in ("scenario", "fleet"):
+            out.error(data.at("base"), f"{data['base']!r} is not a simulation scenario (kind: scenario or fleet)",
+                      "name a scenario file (scenarios/visors/*.yaml, or a fleet one in scenarios/aff/)")
+            out.raise_if_any()
+    fleet = base_doc is not None and base_doc.get("kind") == "fleet"
+    from . import fleet as F
+    F.foreign_keys(data, fleet, out)
     out.raise_if_any()
-    base_path = path.parent / str(data["base"])
-    if not base_path.is_file():
-        out.error(data.at("base"), f"the base scenario {data['base']!r} is not found (looked for {base_path})",
-                  "write 'base:' relative to the campaign file")
-        out.raise_if_any()
-    base_doc = read_document(base_path)
-    if base_doc.get("kind") != "scenario":
-        out.error(data.at("base"), f"{data['base']!r} is not a simulation scenario (kind: scenario)",
-                  "name a scenario file (scenarios/visors/*.yaml)")
-        out.raise_if_any()
+    _check_schema(data, F.FLEET_SCHEMA if fleet else SCHEMA, out)
+    out.raise_if_any()
+    assert base_doc is not None  # the schema requires base: a string
     base = plain(base_doc)
     if "set" in data:
         base = merge(base, plain(data["set"]))
+    spec_dir: Path | None
     if "spec" in data:
         spec_dir = path.parent / str(data["spec"])
         if not spec_dir.is_dir():
             out.error(data.at("spec"), f"the spec directory {data['spec']!r} is not found (looked for {spec_dir})",
                       "write 'spec:' relative to the campaign file")
             out.raise_if_any()
+    elif fleet:  # a fleet scenario's own spec: (relative to it), passed through; none needed
+        spec_dir = base_path.parent / str(base_doc["spec"]) if isinstance(base_doc.get("spec"), str) else None
     else:
         spec_dir = resolve_spec(base_path, base_doc.get("spec"))
     vary = data.get("vary") or Node(data.loc)
-    duration = float(base.get("duration_s", 0.0))
-    _check_values(vary, duration, out)
-    params = layout(vary, out)
+    if fleet:
+        F.check_values(vary, base, out)
+        params = F.layout(vary, out)
+    else:
+        _check_values(vary, float(base.get("duration_s", 0.0)), out)
+        params = layout(vary, out)
     out.raise_if_any()
     text = path.read_bytes()
     return Campaign(name=str(data["name"]), file=str(path), runs=int(data["runs"]), seed=int(data["seed"]),
-                    base_file=str(base_path), base=base, spec_dir=spec_dir.resolve(), vary=plain(vary),
+                    base_file=str(base_path), base=base,
+                    spec_dir=spec_dir.resolve() if spec_dir is not None else None, vary=plain(vary),
                     expect=plain(data["expect"]) if "expect" in data else None, params=params,
-                    text_sha256=hashlib.sha256(text).hexdigest(), description=str(data.get("description", "")))
+                    text_sha256=hashlib.sha256(text).hexdigest(), description=str(data.get("description", "")),
+                    kind="fleet" if fleet else "visors")
 
 
 __all__ = ["Campaign", "CampaignError", "Param", "load_campaign", "merge", "plain"]

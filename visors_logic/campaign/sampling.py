@@ -8,7 +8,8 @@ varied faults, link outages and bus-exit warnings are appended to the base's ``f
 navigation noise goes to ``gnc``, the initial relative orbit to ``formation``, the link's
 latency and loss to ``link``, the 2022 timers to ``timers``, and the simulation's own noise
 seed to ``seed``. The result is a plain scenario mapping that ``visors-logic sim`` accepts
-(:func:`scenario_yaml` writes it replayable).
+(:func:`scenario_yaml` writes it replayable). A fleet campaign's runs are fleet scenarios
+(``kind: fleet``), made by :func:`.fleet.scenario` from the same drawn values.
 """
 from __future__ import annotations
 
@@ -44,6 +45,9 @@ def _num(x: Any) -> Any:
 def scenario(campaign: Campaign, u: np.ndarray, index: int) -> dict:
     """The concrete scenario of latent vector ``u`` (run ``index`` names it)."""
     drawn = values(campaign, u)
+    if campaign.kind == "fleet":
+        from . import fleet
+        return fleet.scenario(campaign, drawn, index)
     sc: dict[str, Any] = copy.deepcopy(campaign.base)
     vary = campaign.vary
 
@@ -107,6 +111,7 @@ def scenario(campaign: Campaign, u: np.ndarray, index: int) -> dict:
             else:
                 form[key] = get(f"initial_orbit.{key}", const)
         sc["formation"] = form
+    assert campaign.spec_dir is not None  # a VISORS campaign always has its spec
     spec_rel = os.path.relpath(campaign.spec_dir, Path(campaign.file).resolve().parent)
     sc["spec"] = spec_rel  # relative to the campaign file; scenario_yaml rewrites it per file
     return sc
@@ -121,6 +126,9 @@ def scenario_yaml(sc: dict, campaign: Campaign, where: Path) -> str:
     import yaml
 
     out = dict(sc)
-    out["spec"] = os.path.relpath(campaign.spec_dir, Path(where).resolve().parent)
+    if campaign.spec_dir is not None:
+        out["spec"] = os.path.relpath(campaign.spec_dir, Path(where).resolve().parent)
+    else:
+        out.pop("spec", None)  # a fleet scenario without a spec
     head = {k: out.pop(k) for k in ("kind", "name", "description", "spec", "seed") if k in out}
     return yaml.safe_dump(head, sort_keys=False, width=100) + yaml.safe_dump(out, sort_keys=False, width=100)

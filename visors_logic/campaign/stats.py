@@ -41,7 +41,10 @@ def histogram(values: list[float], bins: int = 20) -> dict[str, list]:
 
 
 def summarize(records: list[dict], runs_total: int, campaign) -> dict[str, Any]:
-    """What ``DIR/summary.json`` holds."""
+    """What ``DIR/summary.json`` holds (a fleet campaign's: fleet.summarize)."""
+    if getattr(campaign, "kind", "visors") == "fleet":
+        from . import fleet
+        return fleet.summarize(records, runs_total, campaign)
     n = len(records)
     outcomes = Counter(r["outcome"] for r in records)
     flags = Counter(f for r in records for f in r["flags"])
@@ -58,7 +61,8 @@ def summarize(records: list[dict], runs_total: int, campaign) -> dict[str, Any]:
     worst = sorted(ok, key=lambda r: (CLASSES.index(r["outcome"]), r["min_rn_separation_m"]))[:10]
     failing = [r for r in records if r["outcome"] != "passed"]
     return {
-        "campaign": campaign.name, "file": campaign.file, "seed": campaign.seed, "spec": str(campaign.spec_dir),
+        "campaign": campaign.name, "kind": "visors", "file": campaign.file, "seed": campaign.seed,
+        "spec": str(campaign.spec_dir),
         "runs_total": runs_total, "runs_done": n,
         "outcomes": {c: outcomes.get(c, 0) for c in CLASSES},
         "flags": {c: flags.get(c, 0) for c in CLASSES if c != "passed"},

@@ -7,6 +7,13 @@ without the fault. It reports the detection latency (first alarm by any healthy 
 the faulty member, minus the fault time), the fraction detected within the run, and the
 false alarms: healthy members flagged, per member-hour of healthy operation (faulty and
 fault-free runs both count). Every run is deterministic for its seed.
+
+For more than a handful of runs use a campaign file instead (``kind: campaign`` with a fleet
+``base:``, e.g. scenarios/campaigns/aff_correction_monitor.yaml): ``visors-logic campaign``
+runs it on local processes or a Dask cluster, resumably, with the same statistics per run
+seed derived from (campaign, seed, index), Wilson and Poisson intervals, outcome classes and
+an HTML report (visors_logic/campaign/fleet.py). This function stays as the in-process loop
+the monitor tests use.
 """
 from __future__ import annotations
 
