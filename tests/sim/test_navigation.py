@@ -78,3 +78,59 @@ def test_the_sigma_bound_decides_as_the_eigenvalue_does():
             fresh = G.Navigation(G.NavConfig(), A, np.random.default_rng(0))
             fresh.P = nav.P.copy()  # (no cached sigma)
             assert fresh.sigma_exceeds(limit) == (fresh.sigma > limit)
+
+
+def test_the_filter_update_is_the_textbook_kalman_filter():
+    # An independent Kalman filter written from the textbook: the time update with the model's
+    # batched STM and drag response (roe.stm / drag_response, not the scalar stm1 path), the
+    # measurement noise mapped by the numerical inverse of the ROE -> RTN map, the gain by a
+    # linear solve and the covariance by the Joseph form. The filter's short form (P <- K R,
+    # gufunc inverse, noise map folded into one matrix) must give the same x and P to rounding,
+    # through measurement gaps (longer time updates) and a known manoeuvre.
+    from visors_logic.sim.plant import RoePlant
+    from visors_logic.sim.roe import gve_matrix, roe_to_rtn_matrix
+    plant = RoePlant(CHIEF, G.science_roe(A), (0.0088, 0.0099))
+    cfg = G.NavConfig(meas_sigma_m=0.07)
+    nav = G.Navigation(cfg, A, np.random.default_rng(9), plant.mean_roe(0.0), plant.model_at(0.0))
+    draws = np.random.default_rng(9)
+    draws.standard_normal(6)  # the filter's initial-state draw
+    x, p, model, t_ref = nav.x.copy(), nav.P.copy(), plant.model_at(0.0), 0.0
+    q = nav.Q
+    r_rtn = np.diag([cfg.meas_sigma_m ** 2] * 3 + [cfg.meas_sigma_m_s ** 2] * 3)
+    times = [float(t) for t in np.arange(60.0, 4 * 3600.0 + 1, 60.0) if not 5000.0 < t < 7000.0]
+    worst_x = worst_p = 0.0
+    for t in times:
+        if t == 3000.0:  # a known burn at 2990 s: the filter's impulse, and the textbook's
+            burn = np.array([2e-4, -1e-3, 5e-4])
+            sd = np.array([3e-5, 4e-5, 5e-5])
+            nav.impulse(2990.0, burn, 1.0, sd)
+            dt = 2990.0 - t_ref
+            phi = model.stm(dt)[0]
+            x = phi @ x + model.da_rate_per_s * model.drag_response(dt)[0]
+            p = phi @ p @ phi.T + q * dt
+            model, t_ref = model.at(dt), 2990.0
+            g = gve_matrix(model.chief.a_m, model.chief.u_rad)
+            x, p = x + g @ burn, p + g @ np.diag(sd ** 2) @ g.T
+        truth, now = plant.mean_roe(t), plant.model_at(t)
+        nav.update(t, truth, now)
+        # textbook: predict, then z = x_true + M v with v ~ N(0, R_rtn), H = I
+        dt = t - t_ref
+        phi = model.stm(dt)[0]
+        x = phi @ x + model.da_rate_per_s * model.drag_response(dt)[0]
+        p = phi @ p @ phi.T + q * dt
+        p_pred = p
+        m = np.linalg.inv(roe_to_rtn_matrix(now.chief.a_m, now.chief.u_rad))
+        z = truth + m @ (np.sqrt(np.diag(r_rtn)) * draws.standard_normal(6))
+        r = m @ r_rtn @ m.T
+        k = np.linalg.solve((p + r).T, p.T).T  # P H^T (H P H^T + R)^-1
+        x = x + k @ (z - x)
+        ik = np.eye(6) - k
+        p = ik @ p @ ik.T + k @ r @ k.T
+        model, t_ref = now, t
+        worst_x = max(worst_x, float(np.max(np.abs(nav.x - x)) * A))
+        worst_p = max(worst_p, float(np.max(np.abs(nav.P - p)) / np.max(np.abs(p))))
+    assert nav.updates == len(times)
+    assert worst_x < 1e-9  # metres
+    assert worst_p < 1e-9
+    # and the updates did something: the last one shrank the predicted covariance
+    assert np.trace(nav.P) < 0.97 * np.trace(p_pred)

@@ -221,3 +221,20 @@ def test_stm_composes_and_reduces_to_keplerian():
     circ = RelativeOrbitModel(ChiefOrbit(A_600_M, 0.0, 0.0, INC_SSO_RAD, 0.3, 1.0))
     x = circ.propagate(x0, np.linspace(0, 5 * DAY_S, 11))
     assert np.allclose(np.hypot(x[:, 2], x[:, 3]), math.hypot(x0[2], x0[3]), rtol=1e-12)
+
+
+def test_propagate1_is_the_stm_and_drag_response_at_one_time():
+    # the scalar path (the plants' per-measurement truth) against the batched STM and drag
+    # response, J2 on and off, with differential drag and a non-circular chief
+    from visors_logic.sim.plant import chief_from_config
+    rng = np.random.default_rng(3)
+    for inc in (None, 45.0):
+        chief = chief_from_config(600e3, inc, 2e-3)
+        for j2 in (True, False):
+            model = RelativeOrbitModel(chief, j2=j2, da_rate_per_s=-3e-12)
+            for tau in (0.0, 60.0, 5400.0, 86400.0):
+                x = rng.normal(size=6) * 1e-5
+                want = model.stm(tau)[0] @ x + model.da_rate_per_s * model.drag_response(tau)[0]
+                got = model.propagate1(x, tau)
+                assert np.allclose(got, want, rtol=1e-13, atol=1e-13 * np.max(np.abs(want)))
+                assert np.allclose(model.propagate1(list(x), tau), got, rtol=0, atol=0)

@@ -90,8 +90,18 @@ class NavConfig:
     init_sigma_m: float = 0.05
 
 
-_RN5 = np.array([0, 2, 3, 4, 5])
-_EYE6 = np.eye(6)  # the ROE that enter the RN position (all but dlambda)
+_RN5 = np.array([0, 2, 3, 4, 5])  # the ROE that enter the RN position (all but dlambda)
+_RN5_STACKED = (slice(None), _RN5[:, None], _RN5)  # that block of each of stacked matrices
+
+try:
+    # the gufunc behind np.linalg.inv without its per-call checks and error-state set-up (most of
+    # the cost of a 6x6 inverse): the filter inverts only S = P + R, positive definite (R is)
+    from numpy.linalg import _umath_linalg
+
+    def _inv(a: np.ndarray) -> np.ndarray:
+        return _umath_linalg.inv(a, signature="d->d")
+except (ImportError, AttributeError):  # pragma: no cover - another numpy's layout
+    _inv = np.linalg.inv
 _IX5 = np.ix_(_RN5, _RN5)
 
 
@@ -140,9 +150,7 @@ class Navigation:
         self._sigma = 0.0
         self._bound_of: np.ndarray | None = None  # the covariance whose squared Frobenius norm of
         self._bound = 0.0                         # the RN block (sigma_exceeds) is _bound
-        r = np.array([config.meas_sigma_m] * 3 + [config.meas_sigma_m_s] * 3) ** 2
-        self._r_rtn = np.diag(r)
-        self._r_sd = np.sqrt(r)
+        self._r_sd = np.array([config.meas_sigma_m] * 3 + [config.meas_sigma_m_s] * 3)  # RTN noise sd
 
     # -- time update
     def _propagate(self, dt: float) -> None:
@@ -173,31 +181,20 @@ class Navigation:
 
     def update(self, t: float, true_mean_roe: np.ndarray, model: RelativeOrbitModel) -> None:
         """Process one differential-GNSS measurement of the true (mean) relative state at t."""
-        if self.model is not None and t > self.t:
-            self._propagate(t - self.t)  # (the model is re-anchored below: no need to re-epoch it)
-        self.model = model  # re-anchor the chief from the member's own absolute GNSS
-        self.t = t
-        m_inv, r = self._measurement_map(model)
-        z = np.asarray(true_mean_roe, float) + m_inv @ (self._r_sd * self.rng.standard_normal(6))
-        s_mat = self.P + r
-        k = np.linalg.solve(s_mat, self.P).T  # P S^-1 (both symmetric)
-        self.x = self.x + k @ (z - self.x)
-        ik = _EYE6 - k
-        self.P = ik @ self.P @ ik.T + k @ r @ k.T
-        self.t_meas = t
-        self.updates += 1
+        _kalman_update([self], t, true_mean_roe, model)
 
     def _measurement_map(self, model: RelativeOrbitModel) -> tuple[np.ndarray, np.ndarray]:
-        """The ROE <- RTN map M at the model's epoch and the measurement covariance M R M^T (the
-        members measure at one t on one model: computed once for all)."""
+        """The measurement noise's map and covariance in ROE at the model's epoch: (M diag(sd),
+        M R_rtn M^T) with M the ROE <- RTN map (the members measure at one t on one model:
+        computed once for all)."""
         key = (self.c.meas_sigma_m, self.c.meas_sigma_m_s)
         memo = Navigation._meas_memo
         if memo is not None and memo[0] is model and memo[1] == key:
             return memo[2], memo[3]
-        m_inv = rtn_to_roe_matrix(model.chief.a_m, model.chief.u_rad)
-        r = m_inv @ self._r_rtn @ m_inv.T
-        Navigation._meas_memo = (model, key, m_inv, r)
-        return m_inv, r
+        m_sd = rtn_to_roe_matrix(model.chief.a_m, model.chief.u_rad) * self._r_sd
+        r = m_sd @ m_sd.T  # M R_rtn M^T, R_rtn = diag(sd)^2
+        Navigation._meas_memo = (model, key, m_sd, r)
+        return m_sd, r
 
     def impulse(self, t: float, dv_rtn: np.ndarray, sign: float, exec_sigma_m_s: np.ndarray) -> None:
         """A known manoeuvre (own, or the remote's announced over the ISL) at t."""
@@ -284,52 +281,63 @@ class Navigation:
 
 def measure(navs: list, t: float, true_mean_roe: np.ndarray, model: RelativeOrbitModel) -> None:
     """``nav.update(t, true_mean_roe, model)`` for each filter of ``navs`` (the members due at one
-    navigation slot), the built-in filters of one configuration together: every step of the
-    update is one numpy call on their stacked states instead of one per filter (numpy on 6x6
-    matrices is all call overhead), with the same operations in the same order on each matrix,
-    so the results are those of the one-by-one updates, bit for bit (tests/sim/test_navigation.py).
-    Each filter draws its measurement noise from its own random stream, in the same order."""
-    if len(navs) < 2:
-        for n in navs:
-            n.update(t, true_mean_roe, model)
+    navigation slot), the built-in filters of one configuration together (_kalman_update: one
+    numpy call per step on their stacked states; numpy on 6x6 matrices is all call overhead)."""
+    if not navs:
         return
     first: Navigation = navs[0]
     if any(type(n) is not Navigation or (n.c is not first.c and n.c != first.c) or n.a != first.a for n in navs):
         for n in navs:
             n.update(t, true_mean_roe, model)
         return
+    _kalman_update(navs, t, true_mean_roe, model)
+
+
+def _kalman_update(navs: list, t: float, true_mean_roe: np.ndarray, model: RelativeOrbitModel) -> None:
+    """The Kalman measurement update of the filters ``navs`` (Navigation, one configuration) at t,
+    stacked: each step is one numpy call for all, with the same operations in the same order on
+    each matrix, so one filter gets the same bits alone or with others
+    (tests/sim/test_navigation.py). Each filter draws its measurement noise from its own random
+    stream, in the same order. (Hence every product is one of stacked matrices, a vector being a
+    6x1 matrix: a (n, 6) @ (6, 6) product's rounding may depend on n.)
+
+    The measurement observes the whole state (H = I): with S = P + R and the gain K = P S^-1,
+    I - K = R S^-1, so the Joseph form (I - K) P (I - K)^T + K R K^T and the short forms
+    (I - K) P and K R are the same matrix, P - P S^-1 P, in exact arithmetic; the update is
+    x <- x + K (z - x), P <- K R (one product; tests/sim/test_navigation.py checks it against
+    the textbook Joseph form)."""
+    first: Navigation = navs[0]
     # time update: together when the filters share their model and epoch (the usual case: both
     # measured at the last slot), else one by one
-    moving = [n for n in navs if n.model is not None and t > n.t]
-    m0, t0 = navs[0].model, navs[0].t
-    if len(moving) == len(navs) and all(n.model is m0 and n.t == t0 for n in navs):
-        assert m0 is not None
+    m0, t0 = first.model, first.t
+    if m0 is not None and t > t0 and all(n.model is m0 and n.t == t0 for n in navs):
         dt = t - t0
         phi = m0.stm1(dt)
-        xs = (phi @ np.array([n.x for n in navs])[..., None])[..., 0]
+        xs = (phi @ np.array([n.x for n in navs])[:, :, None])[:, :, 0]
         if m0.da_rate_per_s != 0.0:
-            xs = xs + m0.da_rate_per_s * m0.drag_response1(dt)
+            xs += m0.da_rate_per_s * m0.drag_response1(dt)
         qdt = first._qdt
         if qdt[0] != dt:
             qdt = first._qdt = (dt, first.Q * dt)
         ps = phi @ np.array([n.P for n in navs]) @ phi.T + qdt[1]
     else:
-        for n in moving:
-            n._propagate(t - n.t)
+        for n in navs:
+            if n.model is not None and t > n.t:
+                n._propagate(t - n.t)  # (the model is re-anchored below: no need to re-epoch it)
         xs, ps = np.array([n.x for n in navs]), np.array([n.P for n in navs])
-    m_inv, r = first._measurement_map(model)
-    noise = np.array([n.rng.standard_normal(6) for n in navs]) * first._r_sd
-    zs = np.asarray(true_mean_roe, float) + (m_inv @ noise[..., None])[..., 0]
-    k = np.linalg.solve(ps + r, ps).transpose(0, 2, 1)  # P S^-1 (both symmetric)
-    xs = xs + (k @ (zs - xs)[..., None])[..., 0]
-    ik = _EYE6 - k
-    ps = ik @ ps @ ik.transpose(0, 2, 1) + k @ r @ k.transpose(0, 2, 1)
-    rn = ps[:, _RN5][:, :, _RN5].reshape(len(navs), 25)
-    bound = np.einsum("ij,ij->i", rn, rn)  # sigma_exceeds' squared Frobenius norms, for all
-    for i, n in enumerate(navs):
-        n.model, n.t, n.x, n.t_meas = model, t, xs[i], t
-        n.P = n._bound_of = ps[i]
-        n._bound = float(bound[i])
+    # measurement update (the chief re-anchored from the member's own absolute GNSS)
+    m_sd, r = first._measurement_map(model)
+    noise = np.array([n.rng.standard_normal(6) for n in navs])
+    innovation = (np.asarray(true_mean_roe, float) + (m_sd @ noise[:, :, None])[:, :, 0]) - xs  # z - x
+    k = ps @ _inv(ps + r)  # P S^-1
+    xs += (k @ innovation[:, :, None])[:, :, 0]
+    ps = k @ r
+    rn = ps[_RN5_STACKED]
+    bound = (rn * rn).sum(axis=(1, 2)).tolist()  # sigma_exceeds' squared Frobenius norms, for all
+    for n, x, p, b in zip(navs, xs, ps, bound):
+        n.model, n.t, n.x, n.t_meas = model, t, x, t
+        n.P = n._bound_of = p
+        n._bound = b
         n.updates += 1
 
 
@@ -633,9 +641,9 @@ ALONG_TRACK_TOLERANCE_FACTOR = 5.0
 
 def transfer_error_m(x: np.ndarray, target: np.ndarray, a_m: float) -> float:
     """Largest ROE error [m] of x from a target, the along-track one scaled down (see above)."""
-    err = np.abs(np.asarray(x, float) - np.asarray(target, float)) * a_m
-    err[1] /= ALONG_TRACK_TOLERANCE_FACTOR
-    return float(np.max(err))
+    err = [abs(u - v) * a_m for u, v in zip(np.asarray(x, float).tolist(), np.asarray(target, float).tolist())]
+    err[1] /= ALONG_TRACK_TOLERANCE_FACTOR  # (scalar math: the same operations as numpy's, bit for bit)
+    return max(err)
 
 
 class Guidance:

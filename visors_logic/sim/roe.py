@@ -265,11 +265,38 @@ class RelativeOrbitModel:
         return out
 
     def propagate1(self, roe0: np.ndarray, dt_s: float) -> np.ndarray:
-        """propagate(roe0, dt_s)[0] for one scalar dt_s."""
-        x = self.stm1(dt_s) @ np.asarray(roe0, dtype=float)
-        if self.da_rate_per_s != 0.0:
-            x = x + self.da_rate_per_s * self.drag_response1(dt_s)
-        return x
+        """propagate(roe0, dt_s)[0] for one scalar dt_s: the STM rows (stm1) and the drag
+        response contracted with roe0 in scalar math (the plants' per-measurement truth; the same
+        figures as stm1(dt_s) @ roe0 + da_rate drag_response1(dt_s) up to round-off,
+        tests/sim/test_roe.py)."""
+        tau = float(dt_s)
+        da, dl, ex, ey, ix, iy = np.asarray(roe0, dtype=float).tolist()
+        f = self.factors
+        rate = self.da_rate_per_s
+        h = 0.5 * tau * tau
+        if not self.j2:
+            return np.array([da + rate * tau, dl - 1.5 * f.n * (tau * da + rate * h), ex, ey, ix, iy])
+        c = self.chief
+        kap, eta = f.kappa, f.eta
+        big_fg, big_g = (4.0 + 3.0 * eta) / eta ** 2, 1.0 / eta ** 2
+        P, Q, S, T = f.P, f.Q, f.S, f.T
+        rot = f.argp_rate * tau
+        cos_r, sin_r = math.cos(rot), math.sin(rot)
+        exi, eyi = c.e_x, c.e_y
+        exf = exi * cos_r - eyi * sin_r
+        eyf = exi * sin_r + eyi * cos_r
+        kt = kap * tau
+        proj = exi * ex + eyi * ey
+        drift = 1.5 * f.n + 3.5 * kap * (1.0 + eta) * P
+        # the e-vector's and i-vector's secular J2 terms, drag's included (rows 2, 3 and 5)
+        w_e = kt * (3.5 * Q * da - 4.0 * big_g * Q * proj + 5.0 * S * ix) + 3.5 * kap * h * Q * rate
+        return np.array([
+            da + rate * tau,
+            dl - drift * (tau * da + rate * h) + kt * (big_fg * P * proj - (4.0 + 3.0 * eta) * S * ix),
+            cos_r * ex - sin_r * ey + eyf * w_e,
+            sin_r * ex + cos_r * ey - exf * w_e,
+            ix,
+            iy + kt * (3.5 * S * da - 4.0 * big_g * S * proj + 2.0 * T * ix) + 3.5 * kap * h * S * rate])
 
     def chief_at1(self, dt_s: float) -> tuple[float, float, float, float, float, float]:
         """chief_at(dt_s)[0] for one scalar dt_s, as a tuple (a, e_x, e_y, i, RAAN, u)."""
