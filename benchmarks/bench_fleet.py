@@ -14,14 +14,25 @@ Eqs. 11-12) of the single-member :class:`InformationFilter`, against N (single-t
 as in the loop, and with numpy's default threads), and the wall time of
 the optimal {T, N} schedule search of one member (N = 8, 2D).
 
+With the spec's Agents (issue 12 items 5-6; ``--no-spec`` skips it): the same closed loop
+with every member hosting the runtime Agent of an N-member spec (spec/aff16's files with N
+members, written to a temporary directory; spec/aff5 and spec/aff16 are two of them), ticked
+at 1 Hz; ``spec_s_per_sim_hour``, ``ratio_spec_vs_bare`` (against the bare closed loop of the
+same run) and ``agent_us_per_member_tick`` (the Agents' wall time inside the loop, bringing
+the link's messages, divided by member-ticks). CPU seconds (process time) beside the wall
+seconds: the other sessions on the machine take wall time, not CPU.
+
 The machine is shared: compare ratios within one run, not seconds across runs.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
+import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +44,29 @@ from visors_logic.fleet.crtbp import Lissajous, Propagator  # noqa: E402
 from visors_logic.fleet.filter import InformationFilter  # noqa: E402
 from visors_logic.fleet.schedule import Problem, optimise  # noqa: E402
 from visors_logic.fleet.sim import FleetConfig, _one_blas_thread, layout, run  # noqa: E402
+from visors_logic.spec.load import load_spec  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def fleet_spec(n: int, where: Path):
+    """spec/aff16 with ``n`` members (m1..mn, one active), loaded from a directory under ``where``."""
+    src, d = REPO / "spec" / "aff16", where / f"aff{n}"
+    d.mkdir()
+    for f in src.glob("*.yaml"):
+        text = f.read_text(encoding="utf-8")
+        if f.name == "mission.yaml":
+            members = "".join(f"  - {{id: m{i}, title: \"Member {i}\"}}\n" for i in range(1, n + 1))
+            text = re.sub(r"spacecraft:\n(  - .*\n)+", "spacecraft:\n" + members, text)
+            text = text.replace("name: aff16", f"name: aff{n}").replace("spec: ../visors",
+                                                                        f"spec: {REPO / 'spec' / 'visors'}")
+        if f.name == "regimes.yaml":
+            one = ", ".join(["active"] + ["passive"] * (n - 1))
+            both = f"[{one}], [passive, active]" if n == 2 else f"[{one}]"
+            text = text.replace("[" + ", ".join(["active"] + ["passive"] * 15) + "]", both)
+            text = text.replace(", ".join(["passive"] * 16), ", ".join(["passive"] * n))
+        (d / f.name).write_text(text, encoding="utf-8")
+    return load_spec(d)
 
 
 def bare_truth(n: int, seconds: float) -> float:
@@ -69,16 +103,19 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out", type=Path, default=None)
+    ap.add_argument("--no-spec", action="store_true", help="skip the runs with the spec's Agents")
     args = ap.parse_args()
+    tmp = Path(tempfile.mkdtemp(prefix="bench_fleet_"))
     seconds = 360.0 if args.quick else 3600.0
     scale = 3600.0 / seconds
     out: dict = {"simulated_s": seconds, "cases": []}
     for n in (2, 4, 8, 16):
         cfg = FleetConfig(n=n, dim=3, dynamics="crtbp", duration_s=seconds, architecture="switched",
                           weighting="identity", schedule="round_robin", formation_radius_m=150.0, seed=n)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = run(cfg)
         loop = (time.perf_counter() - t0) * scale
+        loop_cpu = (time.process_time() - c0) * scale
         with _one_blas_thread():  # min of 3 thirds: the least-disturbed estimate on a shared machine
             base = min(bare_truth(n, seconds / 3) for _ in range(3)) * 3 * scale
             upd = filter_update_us(n)
@@ -87,7 +124,21 @@ def main() -> None:
                 "ratio_closed_loop_vs_truth": round(loop / base, 2), "filter_update_us": round(upd, 1),
                 "filter_update_us_default_blas_threads": round(upd_threads, 1),
                 "truth_share_inside_loop": round(res.truth_wall_s / res.wall_s, 3),
-                "rms_formation_error_m": round(res.rms_formation_error(), 3)}
+                "rms_formation_error_m": round(res.rms_formation_error(), 3),
+                "closed_loop_cpu_s_per_sim_hour": round(loop_cpu, 3)}
+        if not args.no_spec:
+            spec = fleet_spec(n, tmp)
+            t0, c0 = time.perf_counter(), time.process_time()
+            res_s = run(replace(cfg, spec=spec, response="spec"))
+            wall = (time.perf_counter() - t0) * scale
+            cpu = (time.process_time() - c0) * scale
+            assert res_s.logic is not None and res_s.logic["diagnosis_changes"] == 0
+            member_ticks = res_s.logic["agent_ticks"] * n
+            case.update({"spec_s_per_sim_hour": round(wall, 3), "spec_cpu_s_per_sim_hour": round(cpu, 3),
+                         "ratio_spec_vs_bare": round(wall / loop, 2),
+                         "ratio_spec_vs_bare_cpu": round(cpu / loop_cpu, 2),
+                         "agent_us_per_member_tick": round(res_s.logic_wall_s / member_ticks * 1e6, 1),
+                         "agents_share_inside_spec_loop": round(res_s.logic_wall_s / res_s.wall_s, 3)})
         out["cases"].append(case)
         print(json.dumps(case), flush=True)
     base_n = out["cases"][0]

@@ -155,10 +155,15 @@ class FleetLogic:
         inbox: list[list[Message]] = [[] for _ in range(n)]
         for s, m in self.inflight:
             if isinstance(m, StateOfHealth):
-                bad = replace(m, maneuver_execution_ok=False) if m.maneuver_execution_ok and ok is not None else m
+                if ok is None or not m.maneuver_execution_ok or ok[:, s].all():
+                    for i in range(n):
+                        if i != s:
+                            inbox[i].append(m)
+                    continue
+                bad = replace(m, maneuver_execution_ok=False)
                 for i in range(n):
                     if i != s:
-                        inbox[i].append(m if ok is None or ok[i, s] else bad)
+                        inbox[i].append(m if ok[i, s] else bad)
                 continue
             to = getattr(m, "to", "")
             for i in ([self.index[to]] if to else range(n)):
