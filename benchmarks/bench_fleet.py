@@ -19,7 +19,8 @@ with every member hosting the runtime Agent of an N-member spec (spec/aff16's fi
 members, written to a temporary directory; spec/aff5 and spec/aff16 are two of them), ticked
 at 1 Hz; ``spec_s_per_sim_hour``, ``ratio_spec_vs_bare`` (against the bare closed loop of the
 same run) and ``agent_us_per_member_tick`` (the Agents' wall time inside the loop, bringing
-the link's messages, divided by member-ticks). CPU seconds (process time) beside the wall
+the link's messages, divided by member-ticks; ``agent_cpu_us_per_member_tick_alone``: the
+Agents and their link ticked alone, CPU time). CPU seconds (process time) beside the wall
 seconds: the other sessions on the machine take wall time, not CPU.
 
 The machine is shared: compare ratios within one run, not seconds across runs.
@@ -99,6 +100,20 @@ def filter_update_us(n: int, reps: int = 200) -> float:
     return (time.perf_counter() - t0) / reps * 1e6
 
 
+def agents_alone_us(spec, n: int, ticks: int = 300) -> float:
+    """CPU microseconds per member-tick of the N Agents and their link alone (FleetLogic ticked
+    with every verdict OK, as in a healthy run), without the dynamics around them."""
+    from visors_logic.fleet.logic import FleetLogic
+
+    logic = FleetLogic(spec, n)
+    logic.bring_up(0.0)
+    ok = np.ones((n, n), dtype=bool)
+    c0 = time.process_time()
+    for k in range(1, ticks + 1):
+        logic.tick(float(k), ok)
+    return (time.process_time() - c0) / (ticks * n) * 1e6
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
@@ -138,7 +153,8 @@ def main() -> None:
                          "ratio_spec_vs_bare": round(wall / loop, 2),
                          "ratio_spec_vs_bare_cpu": round(cpu / loop_cpu, 2),
                          "agent_us_per_member_tick": round(res_s.logic_wall_s / member_ticks * 1e6, 1),
-                         "agents_share_inside_spec_loop": round(res_s.logic_wall_s / res_s.wall_s, 3)})
+                         "agents_share_inside_spec_loop": round(res_s.logic_wall_s / res_s.wall_s, 3),
+                         "agent_cpu_us_per_member_tick_alone": round(agents_alone_us(spec, n), 1)})
         out["cases"].append(case)
         print(json.dumps(case), flush=True)
     base_n = out["cases"][0]

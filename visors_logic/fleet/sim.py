@@ -20,8 +20,10 @@ Q_i of Eq. 19 with ``q``; diverges in closed loop, see :mod:`.centre`) or
 ``information_decoupled`` (Y_i without its position-velocity cross terms). With ``fixed``
 sensors a member's centre uses the remotes it senses only (Section III.A: unobserved states
 carry no information and "may be reduced"). Seconds per simulated hour (3D, CRTBP, 1 s
-ticks, shared 2-core machine, ``benchmarks/bench_fleet.py``, results/fleet.json): 5.9 (N = 2),
-5.3 (4), 7.9 (8), 29.9 (16); the truth propagation is 67%, 65%, 57% and 22% of it.
+ticks, shared 2-core machine, ``benchmarks/bench_fleet.py``, results/fleet.json): 6.1 (N = 2),
+7.1 (4), 7.8 (8), 21.6 (16); the truth propagation is 65%, 64%, 57% and 22% of it. With every
+member's spec Agent in the loop (``spec``, :mod:`.logic`) the CPU time is 1.2, 1.3, 2.1 and 2.0
+times the bare loop's.
 
 Errors recorded (the paper's Fig. 7 "RMS position error" is not defined there): ``formation_err``
 against the true centralised centre (the best-fit translation of the formation) and
@@ -34,7 +36,9 @@ maneuvering and broadcasts no maneuver, still transmitting its AFF signal) and
 ``stuck_thrusters`` (it still plans and broadcasts maneuvers that do not happen).
 
 Response (``response``; issue 12 item 5, the half after detection): ``none`` (the default; the
-monitor only reports) or ``exclude``: when observer i's :class:`.monitor.CorrectionMonitor`
+monitor only reports), ``spec`` (with ``spec``: the same exclusion, made when the status the
+spec's roles.yaml ``exclusion`` names is lost in observer i's Agent's diagnosis of j; see
+:mod:`.logic`) or ``exclude``: when observer i's :class:`.monitor.CorrectionMonitor`
 flags remote j (either alarm, after its persistence), i drops j from its virtual centre for
 the rest of the run (sticky): j's weight in Eqs. 13-20 is removed (the centre's ``mask``), so
 the centre and Eq. 13's cost are over the remaining members, and i's controller authority
