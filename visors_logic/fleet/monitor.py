@@ -39,11 +39,13 @@ telemetry a spec's FD monitors read (the channel ``remote_maneuver_execution_ok`
 spec/visors/monitors.yaml, here one per remote member, and ``formation_cost_m2``), so a
 monitor ``{channel: remote_maneuver_execution_ok, compare: "==", value: false,
 persistence_s: 0}`` diagnoses ``maneuver_execution_remote`` for that member exactly as the
-two-member spec does, and its FR (role reassignment, exclusion: an N-member spec is issue 12
-items 1-2) acts on it. In the fleet loop itself, ``response: exclude`` (:mod:`.sim`) is that
-FR: an observer drops a flagged member from its virtual centre for the rest of the run. The
-persistence is applied here, as the remote's own status is in the two-member spec (principle
-1: the monitor applies its persistence before reporting).
+two-member spec does. A fleet scenario with ``spec:`` does exactly that (:mod:`.logic`: every
+member hosts the spec's Agent, fed these verdicts per remote; ``response: spec`` excludes a
+remote when the spec's roles.yaml ``exclusion`` status is lost); ``response: exclude``
+(:mod:`.sim`) is the same exclusion built in: an observer drops a flagged member from its
+virtual centre for the rest of the run. The persistence is applied here, as the remote's own
+status is in the two-member spec (principle 1: the monitor applies its persistence before
+reporting), so the spec's monitor has persistence 0.
 """
 from __future__ import annotations
 
