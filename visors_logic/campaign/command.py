@@ -240,10 +240,6 @@ def cmd_falsify(args) -> int:
     _positive(args.budget, "--budget")
     _positive(args.popsize, "--popsize")
     campaign = _validated(args.campaign)
-    if campaign.kind == "fleet":
-        raise UsageError(f"{args.campaign}: falsify searches VISORS campaigns (its objectives are the pair's "
-                         "separations and the both-active margin); run this fleet campaign with "
-                         "`visors-logic campaign`")
     result = falsify.search(campaign, args.objective, args.budget, args.workers, args.scheduler,
                             popsize=args.popsize, quiet=bool(getattr(args, "quiet", False)))
     best = falsify.save(campaign, result, args.out)

@@ -98,6 +98,10 @@ def search(campaign, objective: str, budget: int, workers: int | None = None, sc
 
     from ..console import progress_reporter
 
+    if campaign.kind == "fleet":
+        raise UsageError(f"{campaign.file}: falsify searches VISORS campaigns (its objectives are the pair's "
+                         "separations and the both-active margin); run this fleet campaign with "
+                         "`visors-logic campaign`")
     spec = X._spec(str(campaign.spec_dir))
     if objective == "both_active_margin_s" and spec.fault_response.auto_switch is None:
         raise UsageError(f"--objective both_active_margin_s needs a spec with the [CONOPS] chief auto-switch "
