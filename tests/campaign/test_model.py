@@ -104,3 +104,18 @@ def test_drawn_values_land_where_the_campaign_says(small):
     below = sum(values(small, rng.random(small.dims))["faults[0].duration_s"] < math.sqrt(60 * 2000)
                 for _ in range(n))
     assert abs(below - n / 2) < 4 * math.sqrt(n / 4)
+
+
+def test_small_drawn_values_keep_their_digits(tmp_path):
+    """A navigation noise of ~1e-6 m/s^1.5 drawn by a campaign reaches the scenario as drawn (to
+    7 significant digits), not rounded to 6 decimals (0 or 1e-6)."""
+    text = SMALL.read_text(encoding="utf-8").replace("../../../", str(REPO) + "/")
+    text = text.replace("    nav_sigma_m: {uniform: [0.05, 0.3]}",
+                        "    nav_sigma_m: {uniform: [0.05, 0.3]}\n    nav_accel_noise: {uniform: [5.0e-7, 2.0e-6]}")
+    path = tmp_path / "noise.yaml"
+    path.write_text(text, encoding="utf-8")
+    c = load_campaign(path)
+    for i in range(20):
+        v = values(c, latent(c, i))["navigation.nav_accel_noise"]
+        got = run_scenario_dict(c, i)["gnc"]["nav_accel_noise"]
+        assert 5e-7 <= got <= 2e-6 and got == pytest.approx(v, rel=1e-6)

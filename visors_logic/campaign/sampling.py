@@ -35,8 +35,11 @@ def values(campaign: Campaign, u: np.ndarray) -> dict[str, Any]:
 
 
 def _num(x: Any) -> Any:
+    """A drawn value as the scenario file writes it: 6 decimals, or 7 significant digits below
+    1e-3 (navigation.nav_accel_noise is ~1e-6 m/s^1.5: 6 decimals would write 0 or 1e-6)."""
     if isinstance(x, (np.floating, float)):
-        return float(round(float(x), 6))
+        x = float(x)
+        return float(f"{x:.7g}") if 0.0 < abs(x) < 1e-3 else float(round(x, 6))
     if isinstance(x, np.integer):
         return int(x)
     return x
