@@ -268,3 +268,22 @@ def test_the_shipped_spec_scenarios_name_their_specs():
     # the same runs as their built-in twins but for the spec and its response
     base = fs.load(AFF / "fault_two_no_correction_excluded.yaml").config
     assert replace(two, spec=None, response="exclude", name=base.name) == base
+
+
+def test_a_member_in_a_mode_the_spec_declares_non_maneuvering_makes_no_correction(tmp_path):
+    # [FM]/[CONOPS] Safe and the other modes with `maneuvers: false`: no maneuvers. The fleet's
+    # Agents come up in Standby; a spec in which Standby does not maneuver holds every controller.
+    sc = fs.load(AFF / "fault_two_no_correction_spec.yaml")
+    cfg = replace(sc.config, faults=[], duration_s=7200.0)  # a healthy member first fires after ~40 min
+    d = _standalone_aff5(tmp_path)
+    modes = d / "modes.yaml"
+    text = modes.read_text()
+    block = text[text.index("  - id: standby"):]
+    block = block[:block.index("maneuvers: true") + len("maneuvers: true")]
+    modes.write_text(text.replace(block, block.replace("maneuvers: true", "maneuvers: false")))
+    still = load_spec(d)
+    assert not still.mode["standby"].maneuvers
+    held, normal = run(replace(cfg, spec=still)), run(cfg)
+    assert held.logic is not None and {m["mode"] for m in held.logic["members"]} == {"standby"}
+    assert held.firings.sum() == 0 and held.fuel_m_s.sum() == 0.0
+    assert normal.firings.sum() > 0  # the same run with the shipped spec corrects

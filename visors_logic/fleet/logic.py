@@ -34,6 +34,12 @@ the first ground command from the boot mode into a nominal mode, the ground comm
 nominal autonomous regime. A spec without one of these steps skips it; what was reached is in
 the record.
 
+**Modes**: a member whose Agent is in a mode the spec declares non-maneuvering (modes.yaml
+``maneuvers: false``, e.g. Safe: "no maneuvers"), or whose software does not run, makes no
+correction (:attr:`FleetLogic.may_correct`; the fleet holds its controller). Roles do not gate
+the corrections (spec/aff5 roles.yaml: the role is the FM protocol's authority over the
+maneuvers the fault manager commands, [AFF]'s station keeping is every member's).
+
 **The response** (``response: spec``): member i leaves remote j out of its virtual centre when
 the status the spec's ``exclusion`` section names (roles.yaml; ``ir.Exclusion``) is lost in
 i's diagnosis of its pair with j (:meth:`FleetLogic.lost`). Without that section the Agents
@@ -100,6 +106,10 @@ class FleetLogic:
         self.lost = np.zeros((n, n), dtype=bool)  # lost[i, j]: i's pair with j has lost the status
         self.inflight: list[tuple[int, Message]] = []
         self.records = [MemberRecord() for _ in range(n)]
+        # may_correct[i]: member i's software runs in a mode the spec declares maneuvering
+        # (modes.yaml ``maneuvers``); the fleet holds the corrections of the others
+        self._maneuvering_modes = frozenset(spec.facts.maneuvering_modes)
+        self.may_correct = np.ones(n, dtype=bool)
         self._state = [None] * n
         self.ticks = 0
         self.t = t0
@@ -187,6 +197,7 @@ class FleetLogic:
                     if self.exclusion is not None:
                         self.lost[i, j] = diag[self.exclusion] == self._lost_value
             st = agent.state
+            self.may_correct[i] = st.app_running and st.mode in self._maneuvering_modes
             now = (st.role, st.mode, st.regime) if st.app_running else ("-", "-", "-")
             if now != self._state[i]:
                 self._state[i] = now  # type: ignore[call-overload]

@@ -399,6 +399,8 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
                 stuck[f.member] = True
         cmd = ctrl.accel(t, cfg.tick_s)
         cmd[~ctrl.enabled] = 0.0
+        if logic is not None:
+            cmd[~logic.may_correct] = 0.0  # a member in a non-maneuvering mode of the spec
         applied = cmd.copy()
         applied[stuck] = 0.0
         fuel += np.abs(applied).sum(axis=1) * cfg.tick_s
@@ -438,7 +440,8 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
         xc = local_centres(x, bank.Y, r_local, r_remote, cfg.weighting, q_of, mask)
         e = xc + r_local  # e_ii (Eq. 15)
         for i in range(n):
-            ctrl.check(i, te, e[i, :dim], e[i, dim:])
+            if logic is None or logic.may_correct[i]:
+                ctrl.check(i, te, e[i, :dim], e[i, dim:])
         xs = x.reshape(n, n_remote, s)
         rerr = (xc[:, None, :] - (xs - r_remote))[:, :, :dim]  # e_ji (Eq. 15)
         eloc = e[:, :dim]
