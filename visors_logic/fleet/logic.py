@@ -5,8 +5,9 @@ A fleet scenario that names a spec (``spec: ../../spec/aff5``) runs, beside each
 filter, centre and controller (:mod:`.sim`), that member's payload software: the Agent the
 VISORS simulation and the fuzzer run, built from the same IR (one :class:`Runtime` shared by
 all members, as identical code; each Agent its own state, one telemetry database and one FD
-history per remote). The loop ticks every Agent once per spec FD period (``fd_period_s``, a
-whole number of fleet ticks), after that tick's AFF epoch if it has one.
+history per remote). The loop ticks every Agent at each multiple of the spec's FD period
+(``fd_period_s``), after the AFF epoch that ends then if one does; an FD time inside a coarser
+fleet tick reads the verdicts that held during that tick.
 
 What the Agents are fed, all by the spec's declared meanings (no mission id here):
 
@@ -42,11 +43,11 @@ maneuvers the fault manager commands, [AFF]'s station keeping is every member's)
 
 **The response** (``response: spec``): member i leaves remote j out of its virtual centre when
 the status the spec's ``exclusion`` section names (roles.yaml; ``ir.Exclusion``) is lost in
-i's diagnosis of its pair with j (:meth:`FleetLogic.lost`). Without that section the Agents
+i's diagnosis of its pair with j (:attr:`FleetLogic.lost`). Without that section the Agents
 diagnose and decide, and nothing is excluded.
 
 **The record** (:meth:`FleetLogic.summary`): per member, the diagnosis changes (time, remote,
-statuses off nominal), the FR decisions (time, peer-less level and rule), and every change of
+statuses off nominal), the FR decisions (time, level and rule; the last of a cycle), and every change of
 role, mode and regime, with counts.
 """
 from __future__ import annotations
