@@ -14,7 +14,8 @@ seed: 12
 set:
   duration_s: 21600
   faults: []
-expect:
+expect:                            # what a replayed run checks (the outcome classes say the same)
+  faults_detected_within_s: 21600
   no_false_alarms: true
   formation_breaks: false
 vary:

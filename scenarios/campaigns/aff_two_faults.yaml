@@ -13,7 +13,8 @@ runs: 20
 seed: 22
 set:
   faults: []
-expect:
+expect:                            # what a replayed run checks (the outcome classes say the same)
+  faults_detected_within_s: 43200
   no_false_alarms: true
 vary:
   faults:
