@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from visors_logic.sim import gnc as G
 from visors_logic.sim.plant import TruthPlant, chief_from_config
@@ -41,7 +42,16 @@ def _pair(plant, seeds=(4, 5)):
             for s in seeds]
 
 
-def test_filters_updated_together_equal_filters_updated_one_by_one():
+@pytest.fixture(params=["compiled", "numpy"])
+def kalman_path(request, monkeypatch):
+    """Each filter test runs on both forms of the update: the compiled one (kalman_jit.py; the
+    numpy one again when numba is not installed) and the numpy one."""
+    if request.param == "numpy":
+        monkeypatch.setattr(G, "_JIT", False)
+    return request.param
+
+
+def test_filters_updated_together_equal_filters_updated_one_by_one(kalman_path):
     # gnc.measure stacks the members' filters into one numpy call per step; each matrix must see
     # the operations of Navigation.update in the same order: the same bits, through shared and
     # separate time updates (one filter predicted in between), a burn and a one-filter slot
@@ -80,7 +90,7 @@ def test_the_sigma_bound_decides_as_the_eigenvalue_does():
             assert fresh.sigma_exceeds(limit) == (fresh.sigma > limit)
 
 
-def test_the_filter_update_is_the_textbook_kalman_filter():
+def test_the_filter_update_is_the_textbook_kalman_filter(kalman_path):
     # An independent Kalman filter written from the textbook: the time update with the model's
     # batched STM and drag response (roe.stm / drag_response, not the scalar stm1 path), the
     # measurement noise mapped by the numerical inverse of the ROE -> RTN map, the gain by a
@@ -134,3 +144,36 @@ def test_the_filter_update_is_the_textbook_kalman_filter():
     assert worst_p < 1e-9
     # and the updates did something: the last one shrank the predicted covariance
     assert np.trace(nav.P) < 0.97 * np.trace(p_pred)
+
+
+def test_the_compiled_update_is_the_numpy_update(monkeypatch):
+    # kalman_jit's kernel and gnc's numpy form on the same filters, measurements and draws:
+    # the same figures to rounding, over measurement gaps and a known burn
+    pytest.importorskip("numba")
+    import os
+
+    from visors_logic.sim import kalman_jit
+    from visors_logic.sim.plant import RoePlant
+    if os.environ.get("VISORS_LOGIC_NO_JIT", "") not in ("", "0"):
+        pytest.skip("VISORS_LOGIC_NO_JIT is set")
+    assert kalman_jit.kernel() is not None
+    plant = RoePlant(CHIEF, G.science_roe(A), (0.0088, 0.0099))
+    compiled, plain = _pair(plant), _pair(plant)
+    for t in np.arange(60.0, 4 * 3600.0 + 1, 60.0):
+        t = float(t)
+        if 6000.0 < t < 7500.0:
+            continue
+        if t == 4800.0:
+            for navs in (compiled, plain):
+                for n in navs:
+                    n.impulse(t - 7.0, np.array([0.0, 1e-3, 2e-4]), 1.0, np.array([1e-4, 1e-4, 1e-4]))
+        G.measure(compiled, t, plant.mean_roe(t), plant.model_at(t))
+        with monkeypatch.context() as m:
+            m.setattr(G, "_JIT", False)
+            G.measure(plain, t, plant.mean_roe(t), plant.model_at(t))
+        for a, b in zip(compiled, plain):
+            assert np.allclose(a.x, b.x, rtol=0, atol=1e-12 * np.max(np.abs(b.x)))
+            assert np.allclose(a.P, b.P, rtol=0, atol=1e-10 * np.max(np.abs(b.P)))
+            assert abs(a._bound - b._bound) <= 1e-9 * b._bound
+            assert a.t == b.t and a.t_meas == b.t_meas and a.updates == b.updates
+            assert a.rng.bit_generator.state == b.rng.bit_generator.state  # the same draws

@@ -238,3 +238,19 @@ def test_propagate1_is_the_stm_and_drag_response_at_one_time():
                 got = model.propagate1(x, tau)
                 assert np.allclose(got, want, rtol=1e-13, atol=1e-13 * np.max(np.abs(want)))
                 assert np.allclose(model.propagate1(list(x), tau), got, rtol=0, atol=0)
+
+
+def test_a_re_epoched_model_is_the_one_its_constructor_makes():
+    # RelativeOrbitModel.at fills the frozen dataclasses directly (no __init__): the same fields
+    import dataclasses
+
+    from visors_logic.sim.plant import chief_from_config
+    from visors_logic.sim.roe import _CHIEF_FIELDS
+    assert tuple(f.name for f in dataclasses.fields(ChiefOrbit)) == _CHIEF_FIELDS
+    model = RelativeOrbitModel(chief_from_config(600e3, None, 2e-3), da_rate_per_s=-3e-12, chief_a_rate_m_s=-1e-4)
+    for dt in (60.0, 5400.0):
+        got = model.at(dt)
+        want = RelativeOrbitModel(ChiefOrbit(*model.chief_at1(dt)), j2=model.j2, da_rate_per_s=model.da_rate_per_s,
+                                  chief_a_rate_m_s=model.chief_a_rate_m_s)
+        assert got == want and hash(got) == hash(want) and got.factors == want.factors
+        assert np.array_equal(got.stm1(60.0), want.stm1(60.0))

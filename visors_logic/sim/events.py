@@ -20,7 +20,10 @@ has work (a burn or a re-plan, a navigation slot with a GNC-046 evaluation or a 
 is a *GNC-only* second: the agents' (quiet) tick of that second is fast-forwarded like the others
 and only the GNC part of the engine's step runs. The navigation measurements and the 60 s
 orbit_reached checks of a Transfer are flown inside the skip itself (_fly_slots); a check that
-succeeds queues its event and ends the skip, so the agents tick the next second. A 24 h nominal
+succeeds queues its event and ends the skip, so the agents tick the next second. So are the
+GNC-046 evaluations while no risk is predicted: one that finds none again leaves the agents'
+gnc_time_to_risk_s where it was; one that finds a risk is undone, and its slot is a GNC-only
+second as before. A 24 h nominal
 campaign ticks the agents 28 times (the 1 Hz reference: 172,802; benchmarks/bench_sim.py).
 A link with random misbehaviour (loss, duplicates, reordering) draws from the simulation's
 random stream for every message: its skips fly the link second by second (the agents' quiet
@@ -40,6 +43,15 @@ from ..runtime.messages import StateOfHealth
 from . import gnc as G
 
 NAV_SLOT_S = 10.0
+
+
+def _with_seq(message, seq: int):
+    """``dataclasses.replace(message, seq=seq)``; a state of health (every message a quiet skip
+    repeats) built directly, without replace's field introspection."""
+    if type(message) is StateOfHealth:
+        return StateOfHealth(message.sender, seq, message.maneuver_planning_ok, message.maneuver_execution_ok,
+                             message.role, message.mode, message.regime, message.epoch)
+    return replace(message, seq=seq)
 
 
 def _soh_key(message) -> tuple:
@@ -171,10 +183,12 @@ class EventStepper:
         st = ms.agent.state
         if st.app_running:
             r = ms.risk
-            if r.stale or r.regrown(nav):
-                due.append(slot(t))
-            else:
-                due.append(slot(r.t_eval + r.c.period_s))
+            if not self._risk_flies(ms):
+                # (an evaluation that may change what the agents read: a GNC-only second)
+                if r.stale or r.regrown(nav):
+                    due.append(slot(t))
+                else:
+                    due.append(slot(r.t_eval + r.c.period_s))
             mode = sim.mode_meaning(st)
             if mode == "science":
                 if ms.science_since is None:
@@ -192,6 +206,34 @@ class EventStepper:
             elif ms.transfer_ctx != ():
                 due.append(slot(t))
         return min(due)
+
+    def _risk_flies(self, ms) -> bool:
+        """Whether this member's next GNC-046 evaluations (periodic, or sigma regrown) are flown
+        inside a skip (_slot) instead of ending it: the built-in telemetry, a cached "no risk
+        within the horizon", not stale (after a manoeuvre). An evaluation that finds no risk
+        again leaves the gnc_time_to_risk_s channel where it was (NO_RISK_S), which is all the
+        agents read of it; one that finds a risk is undone, and the slot becomes a GNC-only
+        second as before (_evaluate_in_skip)."""
+        r = ms.risk
+        return r.result is None and not r.stale and self._builtin_telemetry
+
+    @property
+    def _builtin_telemetry(self) -> bool:
+        from .engine import Simulation
+        return self.sim.telemetry is Simulation.fault_telemetry
+
+    def _evaluate_in_skip(self, ms, s: float) -> bool:
+        """The member's GNC-046 evaluation at slot s inside a skip (the engine's own call; the
+        member's risk flies), kept if it found no risk again; else undone (False: s must be a GNC-only second,
+        where the engine evaluates again, on the same filter state: a prediction to s the
+        evaluation made stays, and the engine's finds nothing left to predict)."""
+        r = ms.risk
+        before = (r.t_eval, r.sigma_eval, r.result, r.evaluations, r.stale)
+        self.sim._evaluate_risk(ms, s)
+        if r.result is None:
+            return True
+        r.t_eval, r.sigma_eval, r.result, r.evaluations, r.stale = before
+        return False
 
     def _receives(self, ms, s: float) -> bool:
         """Whether the member gets the remote's state of health every second of a skip that
@@ -272,12 +314,14 @@ class EventStepper:
         A measurement changes only its member's filter (own random stream), which the agents
         never read; an orbit_reached check of a Transfer (every 60 s) only reads that filter and
         only speaks to the agents when it succeeds. Both are flown here, in the engine's order
-        (per member: measurement, GNC-046 due?, GNC events). Outcomes: "done" (all slots through
-        t_end flown); "gnc" at slot s: a GNC-046 evaluation is due there (sigma grown past
-        regrow_factor): s becomes a GNC-only second of the engine (its measurements are then no
-        longer due: t_meas = s); "tick" at slot s: a check succeeded, the event is queued and the
-        agents tick at s + 1. Returns (slot reached, outcome, [(time, sigma of each member)]
-        after each slot that changed a filter) for the records.
+        (per member: measurement, GNC-046 due?, GNC events); so are GNC-046's evaluations that
+        find no risk again (_risk_flies). Outcomes: "done" (all slots through t_end flown); "gnc"
+        at slot s: a GNC-046 evaluation is due there that may change the agents' telemetry (a
+        risk found, or expected: sigma grown past regrow_factor after a risk): s becomes a
+        GNC-only second of the engine (its measurements are then no longer due: t_meas = s);
+        "tick" at slot s: a check succeeded, the event is queued and the agents tick at s + 1.
+        Returns (slot reached, outcome, [(time, sigma of each member)] after each slot that
+        changed a filter) for the records.
         """
         from .engine import NAV_LINK_TIMEOUT_S
         sim = self.sim
@@ -291,13 +335,25 @@ class EventStepper:
 
         s = slot_at_or_after(step + 1) if next_nav <= step else next_nav
         revisit = math.inf  # a check moved a filter without a measurement: look at GNC-046 next slot
+        # the GNC-046 evaluations flown inside the skip (_risk_flies; the others bound it): due by
+        # the clock, or by sigma regrown -- now, or after a slot that changes the filter (the
+        # slots with a measurement are visited anyway, those with a check moving it revisited)
+        flying = [ms for ms in members if ms.agent.state.app_running and self._risk_flies(ms)]
+        if any(ms.risk.regrown(ms.nav) for ms in flying):
+            revisit = s
+        risks = [ms.risk for ms in flying]
+        # (faults, receptions and the link stay as they are through a skip)
+        measuring = [(ms, ms.nav, receives[ms.id]) for ms in members if "nav_diverged" not in ms.faults]
         while s <= t_end:
             soonest = revisit
-            for ms in members:
-                nav = ms.nav
+            for ms, nav, rx in measuring:
                 due_at = nav.t_meas + nav.meas_period_s
-                if "nav_diverged" not in ms.faults and (receives[ms.id] or due_at - ms.last_rx <= NAV_LINK_TIMEOUT_S):
-                    soonest = min(soonest, due_at)
+                if due_at < soonest and (rx or due_at - ms.last_rx <= NAV_LINK_TIMEOUT_S):
+                    soonest = due_at
+            for r in risks:
+                due_at = r.t_eval + r.c.period_s
+                if due_at < soonest:
+                    soonest = due_at
             if checking:
                 soonest = min(soonest, 60.0 * math.ceil((s - 1e-9) / 60.0))
             if soonest == math.inf:
@@ -315,8 +371,9 @@ class EventStepper:
 
     def _slot(self, s: float, last_rx: dict, checking: list, changes: list) -> tuple[str, bool]:
         """The GNC duties of navigation slot s inside a skip, in the engine's order (per member:
-        measurement, GNC-046 due?, GNC events): ("gnc" | "tick" | "", whether a check moved a
-        filter without a measurement). ``last_rx``: each member's last reception at s."""
+        measurement, GNC-046 evaluation if due and it flies, GNC events): ("gnc" | "tick" | "",
+        whether an evaluation or a check moved a filter without a measurement). ``last_rx``: each
+        member's last reception at s."""
         from .engine import NAV_LINK_TIMEOUT_S
         sim = self.sim
         members = list(sim.members.values())
@@ -326,10 +383,16 @@ class EventStepper:
         if due:
             G.measure(due, float(s), sim.plant.mean_roe(float(s)), sim.plant.model_at(float(s)))
         did = bool(due)
-        if any(ms.agent.state.app_running and ms.risk.due_for(float(s), ms.nav) for ms in members):
-            if did:
-                changes.append((float(s), *(tok() for tok in sim._sigma_tokens)))
-            return "gnc", False
+        for ms in members:
+            if ms.agent.state.app_running and ms.risk.due_for(float(s), ms.nav):
+                if not self._risk_flies(ms):
+                    if did:
+                        changes.append((float(s), *(tok() for tok in sim._sigma_tokens)))
+                    return "gnc", False
+                m = ms.nav.t < s  # (the evaluation predicts the filter to s)
+                did, moved = did or m, moved or m
+                if not self._evaluate_in_skip(ms, float(s)):
+                    return "gnc", False  # (the records stop before s: its changes are the engine's)
         fired = False
         if s % 60.0 == 0.0:
             for ms in checking:
@@ -494,9 +557,9 @@ class EventStepper:
                         else:
                             link.delivered[other.id] += k_rx
                             s_last = step + k_rx
-                            last = (float(s_last + d), replace(template, seq=seq0[ms.id] + (s_last - step)))
+                            last = (float(s_last + d), _with_seq(template, seq0[ms.id] + (s_last - step)))
                     for s in range(max(step + 1, t_end - d + 1), t_end + 1):
-                        q.append((float(s + d), replace(template, seq=seq0[ms.id] + (s - step))))
+                        q.append((float(s + d), _with_seq(template, seq0[ms.id] + (s - step))))
                 ms.agent.seq += n
             if last is not None:
                 other.last_rx = last[0]

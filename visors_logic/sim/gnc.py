@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import kalman_jit
 from .roe import RelativeOrbitModel, gve_matrix, rtn_to_roe_matrix
 from .safety import GNC046_HORIZON_S, GNC046_THRESHOLD_M, min_rn_separation, rn_margin, rn_margin_clear
 
@@ -91,7 +92,6 @@ class NavConfig:
 
 
 _RN5 = np.array([0, 2, 3, 4, 5])  # the ROE that enter the RN position (all but dlambda)
-_RN5_STACKED = (slice(None), _RN5[:, None], _RN5)  # that block of each of stacked matrices
 
 try:
     # the gufunc behind np.linalg.inv without its per-call checks and error-state set-up (most of
@@ -103,6 +103,9 @@ try:
 except (ImportError, AttributeError):  # pragma: no cover - another numpy's layout
     _inv = np.linalg.inv
 _IX5 = np.ix_(_RN5, _RN5)
+_EYE6, _ZERO66, _ZERO6 = np.eye(6), np.zeros((6, 6)), np.zeros(6)
+#: Whether _kalman_update may use the compiled update (kalman_jit.py) when numba is there.
+_JIT = True
 
 
 def _process_noise(a_m: float, accel_noise: float) -> np.ndarray:
@@ -157,14 +160,14 @@ class Navigation:
         m = self.model
         assert m is not None  # both callers check for a model first
         phi = m.stm1(dt)
-        x = phi @ self.x
+        x = phi.dot(self.x)  # (2-D dot: a cheaper call than @)
         if m.da_rate_per_s != 0.0:
-            x = x + m.da_rate_per_s * m.drag_response1(dt)
+            x += m.da_rate_per_s * m.drag_response1(dt)
         self.x = x
         qdt = self._qdt
         if qdt[0] != dt:
             qdt = self._qdt = (dt, self.Q * dt)
-        self.P = phi @ self.P @ phi.T + qdt[1]
+        self.P = phi.dot(self.P).dot(phi.T) + qdt[1]
 
     def predict(self, t: float) -> None:
         dt = t - self.t
@@ -192,7 +195,7 @@ class Navigation:
         if memo is not None and memo[0] is model and memo[1] == key:
             return memo[2], memo[3]
         m_sd = rtn_to_roe_matrix(model.chief.a_m, model.chief.u_rad) * self._r_sd
-        r = m_sd @ m_sd.T  # M R_rtn M^T, R_rtn = diag(sd)^2
+        r = m_sd.dot(m_sd.T)  # M R_rtn M^T, R_rtn = diag(sd)^2
         Navigation._meas_memo = (model, key, m_sd, r)
         return m_sd, r
 
@@ -281,8 +284,8 @@ class Navigation:
 
 def measure(navs: list, t: float, true_mean_roe: np.ndarray, model: RelativeOrbitModel) -> None:
     """``nav.update(t, true_mean_roe, model)`` for each filter of ``navs`` (the members due at one
-    navigation slot), the built-in filters of one configuration together (_kalman_update: one
-    numpy call per step on their stacked states; numpy on 6x6 matrices is all call overhead)."""
+    navigation slot), the built-in filters of one configuration together (_kalman_update: their
+    common covariance work done once)."""
     if not navs:
         return
     first: Navigation = navs[0]
@@ -293,51 +296,82 @@ def measure(navs: list, t: float, true_mean_roe: np.ndarray, model: RelativeOrbi
     _kalman_update(navs, t, true_mean_roe, model)
 
 
+def _same_matrix(p: np.ndarray, q: np.ndarray) -> bool:
+    """Whether two covariances are the same bits (the members' filters usually are: same start,
+    same measurement times and models, the same burns heard)."""
+    return p is q or p.tobytes() == q.tobytes()
+
+
 def _kalman_update(navs: list, t: float, true_mean_roe: np.ndarray, model: RelativeOrbitModel) -> None:
-    """The Kalman measurement update of the filters ``navs`` (Navigation, one configuration) at t,
-    stacked: each step is one numpy call for all, with the same operations in the same order on
-    each matrix, so one filter gets the same bits alone or with others
-    (tests/sim/test_navigation.py). Each filter draws its measurement noise from its own random
-    stream, in the same order. (Hence every product is one of stacked matrices, a vector being a
-    6x1 matrix: a (n, 6) @ (6, 6) product's rounding may depend on n.)
+    """The Kalman update of the filters ``navs`` (Navigation, one configuration) by one
+    measurement at t each. Numpy on 6x6 matrices is all call overhead, so: 2-D ``dot`` products
+    (cheaper calls than ``@``'s ufunc), and the covariance work (time update, gain, update) done
+    once for the filters whose covariance, model and epoch are the same (the members' filters
+    measured at the same slots usually are): it does not depend on the measurements. Every
+    filter gets the same operations on its own vectors as alone, so the same bits alone or with
+    others (tests/sim/test_navigation.py), and draws its measurement noise from its own random
+    stream, in order.
 
     The measurement observes the whole state (H = I): with S = P + R and the gain K = P S^-1,
     I - K = R S^-1, so the Joseph form (I - K) P (I - K)^T + K R K^T and the short forms
     (I - K) P and K R are the same matrix, P - P S^-1 P, in exact arithmetic; the update is
-    x <- x + K (z - x), P <- K R (one product; tests/sim/test_navigation.py checks it against
-    the textbook Joseph form)."""
+    x <- x + K (z - x), P <- K R (one product; tests/sim/test_navigation.py checks the filter
+    against the textbook Joseph form)."""
     first: Navigation = navs[0]
-    # time update: together when the filters share their model and epoch (the usual case: both
-    # measured at the last slot), else one by one
-    m0, t0 = first.model, first.t
-    if m0 is not None and t > t0 and all(n.model is m0 and n.t == t0 for n in navs):
-        dt = t - t0
-        phi = m0.stm1(dt)
-        xs = (phi @ np.array([n.x for n in navs])[:, :, None])[:, :, 0]
-        if m0.da_rate_per_s != 0.0:
-            xs += m0.da_rate_per_s * m0.drag_response1(dt)
-        qdt = first._qdt
-        if qdt[0] != dt:
-            qdt = first._qdt = (dt, first.Q * dt)
-        ps = phi @ np.array([n.P for n in navs]) @ phi.T + qdt[1]
-    else:
+    m_sd, r = first._measurement_map(model)  # (the chief re-anchored from the member's own GNSS)
+    true = np.asarray(true_mean_roe, float)
+    jit = kalman_jit.kernel() if _JIT else None
+    if jit is not None:  # the same update compiled (kalman_jit.py), one call per filter
         for n in navs:
-            if n.model is not None and t > n.t:
-                n._propagate(t - n.t)  # (the model is re-anchored below: no need to re-epoch it)
-        xs, ps = np.array([n.x for n in navs]), np.array([n.P for n in navs])
-    # measurement update (the chief re-anchored from the member's own absolute GNSS)
-    m_sd, r = first._measurement_map(model)
-    noise = np.array([n.rng.standard_normal(6) for n in navs])
-    innovation = (np.asarray(true_mean_roe, float) + (m_sd @ noise[:, :, None])[:, :, 0]) - xs  # z - x
-    k = ps @ _inv(ps + r)  # P S^-1
-    xs += (k @ innovation[:, :, None])[:, :, 0]
-    ps = k @ r
-    rn = ps[_RN5_STACKED]
-    bound = (rn * rn).sum(axis=(1, 2)).tolist()  # sigma_exceeds' squared Frobenius norms, for all
-    for n, x, p, b in zip(navs, xs, ps, bound):
-        n.model, n.t, n.x, n.t_meas = model, t, x, t
-        n.P = n._bound_of = p
-        n._bound = b
+            m0, t0 = n.model, n.t
+            step = m0 is not None and t > t0
+            if step:
+                assert m0 is not None
+                dt = t - t0
+                qdt = n._qdt
+                if qdt[0] != dt:
+                    qdt = n._qdt = (dt, n.Q * dt)
+                phi, q, rate, drag = m0.stm1(dt), qdt[1], m0.da_rate_per_s, m0.drag_response1(dt)
+            else:
+                phi, q, rate, drag = _EYE6, _ZERO66, 0.0, _ZERO6
+            n.x, p1, n._bound = jit(phi, n.P, n.x, q, rate, drag, r, m_sd, true, n.rng.standard_normal(6), step)
+            n.model, n.t, n.t_meas = model, t, t
+            n.P = n._bound_of = p1
+            n.updates += 1
+        return
+    done: list[tuple] = []  # (P before, its model, epoch, P after, K, bound) per covariance
+    for n in navs:
+        m0, t0, p0 = n.model, n.t, n.P
+        step = m0 is not None and t > t0
+        hit = next((d for d in done if d[1] is m0 and d[2] == t0 and _same_matrix(d[0], p0)), None)
+        if hit is None:
+            pp = p0
+            if step:
+                assert m0 is not None
+                dt = t - t0
+                phi = m0.stm1(dt)
+                qdt = n._qdt
+                if qdt[0] != dt:
+                    qdt = n._qdt = (dt, n.Q * dt)
+                pp = phi.dot(p0).dot(phi.T) + qdt[1]
+            k = pp.dot(_inv(pp + r))  # P S^-1
+            p1 = k.dot(r)
+            f = p1[_IX5].ravel()
+            hit = (p0, m0, t0, p1, k, float(f.dot(f)))  # (sigma_exceeds' squared Frobenius norm)
+            done.append(hit)
+        p1, k, bound = hit[3:]
+        x = n.x
+        if step:
+            assert m0 is not None
+            dt = t - t0
+            x = m0.stm1(dt).dot(x)
+            if m0.da_rate_per_s != 0.0:
+                x += m0.da_rate_per_s * m0.drag_response1(dt)
+        z = true + m_sd.dot(n.rng.standard_normal(6))
+        n.x = x + k.dot(z - x)
+        n.model, n.t, n.t_meas = model, t, t
+        n.P = n._bound_of = p1
+        n._bound = bound
         n.updates += 1
 
 

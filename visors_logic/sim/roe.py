@@ -77,6 +77,9 @@ class ChiefOrbit:
         return float(mean_motion(self.a_m))
 
 
+_CHIEF_FIELDS = ("a_m", "e_x", "e_y", "i_rad", "raan_rad", "u_rad")
+
+
 @dataclass(frozen=True)
 class J2Factors:
     """Orbit factors of Koenig et al. (2017) eqs. (14)-(16) for a chief (a, e, i)."""
@@ -314,8 +317,13 @@ class RelativeOrbitModel:
         """The same model re-epoched dt_s later (the chief's mean elements carried forward)."""
         if dt_s == 0.0:
             return self
-        new = RelativeOrbitModel(ChiefOrbit(*self.chief_at1(dt_s)), j2=self.j2, da_rate_per_s=self.da_rate_per_s,
-                                 chief_a_rate_m_s=self.chief_a_rate_m_s)
+        # (the frozen dataclasses filled directly: what their __init__ does, without a
+        # frozen-setattr call per field; the navigation re-epochs a model a few thousand times a day)
+        chief = object.__new__(ChiefOrbit)
+        chief.__dict__.update(zip(_CHIEF_FIELDS, self.chief_at1(dt_s)))
+        new = object.__new__(RelativeOrbitModel)
+        new.__dict__.update(chief=chief, j2=self.j2, da_rate_per_s=self.da_rate_per_s,
+                            chief_a_rate_m_s=self.chief_a_rate_m_s)
         if not self.chief_a_rate_m_s:
             # a, |e| and i are the same (the e-vector only rotates): so are the J2 factors
             new.__dict__["factors"] = self.factors
