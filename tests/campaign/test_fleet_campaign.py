@@ -62,6 +62,7 @@ FLEET_BAD = [
     ("at_s: {uniform: [300, 1800]}", "at_s: {uniform: [300, 1800]}\n      count: {uniform: [1, 2]}",
      "whole number of faults"),
     ("response: {choice: [none, exclude]}", "response: {choice: [none, exclud]}", "unknown response 'exclud'"),
+    ("response: {choice: [none, exclude]}", "response: {choice: [none, spec]}", "response: spec needs a spec"),
     ("range_sigma_m: {uniform: [0.01, 0.04]}", "range_sigma_m: {uniform: [0, 0.04]}", "it must be > 0"),
     ("window: {integer: [8, 12]}", "window: {uniform: [8, 12]}", "takes whole numbers"),
     ("range_sigma_m: {uniform: [0.01, 0.04]}", "range_sigma: {uniform: [0.01, 0.04]}", "unknown key 'range_sigma'"),
@@ -251,6 +252,26 @@ def test_clean_missed_and_false_alarm_runs_are_classified(tmp_path):
     code, rec = _one(tmp_path, jumpy)
     assert (code, rec["outcome"]) == (1, "false_alarm")
     assert rec["false_alarms"] > 0 and rec["flags"] == ["false_alarm", "failed_expectation"]
+
+
+def test_a_fleet_scenarios_spec_reaches_the_runs_and_their_replays(tmp_path):
+    """A base with ``spec:`` (every member's spec Agent in the loop, fleet/logic.py): the runs get
+    the spec (absolute in the task, relative in a replay file) and its response."""
+    from visors_logic.fleet.scenario import load
+
+    path = _campaign(tmp_path, "spec", "fault_two_no_correction_spec.yaml",
+                     "set: {duration_s: 600, faults: []}\nexpect: {}\n")
+    c = load_campaign(path)
+    assert c.spec_dir == (REPO / "spec" / "aff5").resolve()
+    assert run_scenario_dict(c, 0)["spec"] == str(c.spec_dir)
+    code, rec = _one(tmp_path, path)
+    assert (code, rec["outcome"], rec["response"], rec["fault_class"]) == (0, "passed", "spec", "none / spec")
+    replay = tmp_path / "spec" / "replay"
+    assert main(["-q", "campaign", str(path), "--out", str(replay), "--write-runs", "0"]) == 0
+    import yaml
+    spec = yaml.safe_load((replay / "runs" / "0.yaml").read_text())["spec"]
+    assert not Path(spec).is_absolute() and (replay / "runs" / spec).resolve() == c.spec_dir  # relative to the file
+    assert load(replay / "runs" / "0.yaml").config.spec is not None
 
 
 def test_falsify_refuses_a_fleet_campaign(tmp_path, capsys):

@@ -21,7 +21,7 @@ varies is a fleet's::
       controller: {e_max_m: ..}
       formation: {radius_m: ..}
       noise_n: {loguniform: [1.0e-7, 1.0e-6]}
-      response: {choice: [none, exclude]}
+      response: {choice: [none, exclude]}   # or spec: the spec's Agents decide (needs a spec)
 
 **Faulty members.** Faults are on distinct members and at least one member stays healthy (the
 campaign is refused otherwise, located at the ``count``). Slot k of entry i draws its own
@@ -67,7 +67,7 @@ from ..spec.yamlsource import Node
 from .model import DIST, SCHEMA, Param, _bounds, _dist_param
 
 FLEET_FAULT_KINDS = ("no_correction", "stuck_thrusters")
-RESPONSES = ("none", "exclude")
+RESPONSES = ("none", "exclude", "spec")  # spec: the spec's Agents decide (fleet/logic.py; needs a spec)
 CLASSES = ("formation_break", "false_exclusion", "false_alarm", "fault_missed", "failed_expectation", "passed",
            "crashed")
 COLORS = {"formation_break": "#c0392b", "false_exclusion": "#e67e22", "false_alarm": "#8e44ad",
@@ -196,7 +196,7 @@ def _integral(node: Any) -> bool:
     return whole(node)
 
 
-def check_values(vary: Node, base: dict, out: Collector) -> None:
+def check_values(vary: Node, base: dict, out: Collector, has_spec: bool = False) -> None:
     """Values no run may take: unknown fault kinds, members outside the fleet, too many faulty
     members, fault times after the end, noise levels and thresholds out of range."""
     n = base.get("spacecraft")
@@ -239,6 +239,10 @@ def check_values(vary: Node, base: dict, out: Collector) -> None:
         for r in _options(vary["response"]):
             if r not in RESPONSES:
                 out.error(vary.at("response"), f"unknown response {r!r}", f"use one of {', '.join(RESPONSES)}")
+            elif r == "spec" and not has_spec:
+                out.error(vary.at("response"), "response: spec needs a spec whose Agents decide, and neither the "
+                          "campaign nor its base scenario names one",
+                          "add 'spec: <directory>' to the campaign (e.g. ../../spec/aff5), or use none/exclude")
     for group, keys in GROUPS.items():
         g: Any = vary.get(group) or {}
         for key in keys:
@@ -333,7 +337,8 @@ def fault_class(sc: dict) -> str:
     """The faults a run injects by kind and count, with the response ('none': no fault)."""
     kinds = Counter(str(f.get("what", "no_correction")) for f in sc.get("faults") or [])
     text = "+".join(f"{c}x {k}" if c > 1 else k for k, c in sorted(kinds.items())) or "none"
-    return text + (" / exclude" if sc.get("response") == "exclude" else "")
+    response = sc.get("response", "spec" if sc.get("spec") else "none")
+    return text + (f" / {response}" if response != "none" else "")
 
 
 def _finite(x: Any) -> float | None:
@@ -363,7 +368,7 @@ def record(s: dict, checks: list[tuple[str, bool, str]], index: int, sc: dict, p
     return {
         "index": index, "name": sc["name"], "seed": sc["seed"], "fault_class": fault_class(sc),
         "outcome": flags[0] if flags else "passed", "flags": flags, "failed_checks": failed,
-        "n": n, "response": sc.get("response", "none"), "faults": faults,
+        "n": n, "response": sc.get("response", "spec" if sc.get("spec") else "none"), "faults": faults,
         "detection_latency_s": latencies, "faults_detected": len(latencies), "faults_missed": missed,
         "false_alarms": int(s["false_alarms"]),
         "healthy_member_hours": (n - faulty) * float(s["duration_s"]) / 3600.0,

@@ -427,7 +427,7 @@ def load_campaign(path: str | Path) -> Campaign:
         spec_dir = resolve_spec(base_path, base_doc.get("spec"))
     vary = data.get("vary") or Node(data.loc)
     if fleet:
-        F.check_values(vary, base, out)
+        F.check_values(vary, base, out, has_spec=spec_dir is not None)
         params = F.layout(vary, out)
     else:
         _check_values(vary, float(base.get("duration_s", 0.0)), out)
