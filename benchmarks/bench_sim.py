@@ -9,9 +9,10 @@ other processes on a shared machine move them little (wall time is printed too).
 Where the time goes (24 h, ROE plant; measured 2026-12-24 on the 2-core shared box, see the
 "by part" lines this prints): the agents tick 28 times in the whole day (the 1 Hz run: 172,802),
 so Agent.tick is ~0 %; what is left is the GNC the simulation flies for the agents: the
-navigation Kalman filter (~2,400 measurement updates, one a minute per member, both members'
-in one batched numpy call per step: ~50 %), the plant's queries for those measurements and the
-GNC models (~8 %), guidance re-plans, GNC events and the event stepper's bookkeeping (~20 %);
+navigation Kalman filter (~2,400 measurement updates, one a minute per member: ~50 % in numpy,
+~27 % compiled, gnc._kalman_update / kalman_jit.py), the plant's queries for those measurements
+and the GNC models (~8 %), guidance re-plans, GNC events and the event stepper's bookkeeping
+(~20 %; GNC-046 evaluations that find no risk are flown inside the skips, events.py);
 GNC-046's 24 h look-ahead (328 evaluations) is ~4 % since a closed-form clearance settles
 almost all of them without the 2,881-point grid (it was ~35 %). On the truth plant add the ECI
 RK4 (10 s nodes) and the osculating -> mean conversion of the nodes the filters measure (per
