@@ -433,7 +433,8 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
             z = aff.h_batch(p_rel)
             if not cfg.noiseless:
                 z = z + rng.normal(size=z.shape) * np.sqrt(np.diag(r_meas))
-            nis_k[:, k_s] = bank.update(slots, z)
+            nis_now = bank.update(slots, z)
+            nis_k[:, k_s] = np.where(bank.linear_ok, nis_now, np.nan)  # the monitor takes the linear ones
             targets_k[:, k_s] = targets
         updates += n * n_sensors
         x = bank.x
