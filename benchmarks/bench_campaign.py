@@ -15,7 +15,10 @@ random FMECA fault, blackouts, bus-exit warnings; ROE plant, event stepping):
   else runs on the machine, with the wall time 1,000 pair-days would take on that many free
   cores (CPU per pair-day x 1,000 / workers: the figure to compare with the target when other
   work shares the machine);
-* the store's overhead per run: one committed transaction of a typical record.
+* the store's overhead per run: one committed transaction of a typical record;
+* the campaign's own work inside a run's task (executor.run_task: building the scenario from
+  the sampled mapping, the results' evaluation and the record), CPU seconds per run besides
+  ``run_scenario`` itself, measured around it in this process.
 
 Run: .venv/bin/python benchmarks/bench_campaign.py [--runs N] [--json FILE]
 """
@@ -101,6 +104,41 @@ def store_overhead(n: int = 300) -> float:
     return dt
 
 
+def task_overhead(campaign, runs: int) -> tuple[float, float]:
+    """(CPU s per run of run_task, of which outside run_scenario) over the first ``runs`` runs
+    (after one warm-up run: imports, the compiled filter's first call)."""
+    from visors_logic.campaign import executor
+    from visors_logic.campaign.command import _jsonable
+    from visors_logic.campaign.sampling import latent, scenario, values
+    from visors_logic.sim import engine
+
+    def task(i: int):
+        u = latent(campaign, i)
+        return (str(campaign.spec_dir), scenario(campaign, u, i), i,
+                {k: _jsonable(v) for k, v in values(campaign, u).items()})
+
+    executor.run_task(task(0))
+    inner = [0.0]
+    original = engine.run_scenario
+
+    def timed(*a, **k):
+        c0 = time.process_time()
+        try:
+            return original(*a, **k)
+        finally:
+            inner[0] += time.process_time() - c0
+
+    engine.run_scenario = timed  # run_task imports it from engine at each call
+    try:
+        c0 = time.process_time()
+        for i in range(runs):
+            executor.run_task(task(i))
+        total = time.process_time() - c0
+    finally:
+        engine.run_scenario = original
+    return total / runs, (total - inner[0]) / runs
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=8, help="pair-days per configuration (default 8)")
@@ -156,6 +194,12 @@ def main() -> None:
     figures["store_overhead_fraction_of_a_pair_day"] = round(per_run / (base_s / base_days), 6)
     print(f"store: {1e3 * per_run:.2f} ms per committed run "
           f"({100 * per_run / (base_s / base_days):.3f} % of one pair-day's simulation)")
+    n = min(args.runs, 16)
+    per_task, outside = task_overhead(campaign, n)
+    figures["task_cpu_s_per_run"] = round(per_task, 4)
+    figures["task_cpu_s_per_run_besides_run_scenario"] = round(outside, 4)
+    print(f"run_task: {per_task:.3f} s CPU per run over {n} runs, {1e3 * outside:.1f} ms of it besides "
+          "run_scenario (the scenario built from the mapping, evaluation, record)")
     if args.json:
         args.json.write_text(json.dumps(figures, indent=2), encoding="utf-8")
 

@@ -53,7 +53,7 @@ def run_task(task: Task) -> dict:
 
     from ..sim import results as R
     from ..sim.engine import DEFAULT_TIMERS_S, run_scenario
-    from ..sim.scenario import load_scenario
+    from ..sim.scenario import load_scenario, scenario_from_data
     from . import outcome
 
     spec_dir, sc, index, params = task
@@ -61,12 +61,15 @@ def run_task(task: Task) -> dict:
         return run_fleet_task(task)
     try:
         spec = _spec(spec_dir)
-        with tempfile.TemporaryDirectory(prefix="visors-campaign-") as tmp:
-            path = Path(tmp) / f"{sc['name']}.yaml"
-            body = dict(sc)
-            body.pop("spec", None)
-            path.write_text(yaml.dump(body, Dumper=_DUMPER, sort_keys=False), encoding="utf-8")
-            scenario = load_scenario(path, spec)
+        body = dict(sc)
+        body.pop("spec", None)
+        try:  # the mapping validated and built as it is (no YAML text written and parsed again)
+            scenario = scenario_from_data(body, spec, f"{sc['name']}.yaml")
+        except Exception:  # what a written file gives: the error located at its line, as before
+            with tempfile.TemporaryDirectory(prefix="visors-campaign-") as tmp:
+                path = Path(tmp) / f"{sc['name']}.yaml"
+                path.write_text(yaml.dump(body, Dumper=_DUMPER, sort_keys=False), encoding="utf-8")
+                scenario = load_scenario(path, spec)
         result = run_scenario(scenario, spec)
         checks = R.evaluate(result)
         buffer_s = None
@@ -75,6 +78,16 @@ def run_task(task: Task) -> dict:
         return outcome.record(result, checks, index, sc, params, buffer_s)
     except Exception as exc:  # recorded, reported in the summary; the campaign goes on
         return outcome.crashed(index, sc, params, exc)
+
+
+def warm() -> None:
+    """Import what a VISORS run needs (the simulation, its results, the navigation filter's
+    compiled update when numba is there: ~0.3 s of imports at a worker's first run) in this
+    process, so that workers forked from it start with them."""
+    from ..sim import engine, kalman_jit, results  # noqa: F401
+    from . import outcome  # noqa: F401
+
+    kalman_jit.kernel()
 
 
 def run_fleet_task(task: Task) -> dict:
@@ -136,6 +149,8 @@ class LocalPool:
         self.workers = workers
         self.label = f"{workers} local processes"
         ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else None
+        if ctx is not None:
+            warm()  # the forked workers inherit it: imported once, not once per worker
         self.pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
 
     def run(self, tasks: Iterable[Task], on_done: Callable[[dict], None]) -> None:

@@ -276,12 +276,54 @@ def load_scenario(path: str | Path, spec=None) -> Scenario:
     """Read, validate and build one scenario. ``spec`` (an ir.Spec) enables the checks of names
     against the spec (modes, roles, regimes, triggers); without it they are skipped."""
     from ..errors import require_pair
-    from ..spec.load import _check_schema
 
     if spec is not None:
         require_pair(spec, "the formation simulation")
     path = Path(path)
-    data = read_document(path)
+    return _build(read_document(path), str(path), spec)
+
+
+def scenario_from_data(data: dict, spec=None, where: str = "<scenario>") -> Scenario:
+    """:func:`load_scenario` of a scenario already in memory as plain data (what the YAML file
+    would hold: dicts, lists, str, numbers, bools, None), validated the same way by the same code;
+    ``where`` names it in errors (every location is its line 1, column 1: for errors located at
+    the line, write the file and use load_scenario)."""
+    from ..errors import require_pair
+
+    if spec is not None:
+        require_pair(spec, "the formation simulation")
+    loc = Location(str(where), 1, 1)
+
+    def located(value: Any) -> Any:
+        if isinstance(value, dict):
+            node = Node(loc)
+            for key, item in value.items():
+                node[key] = located(item)
+                node.key_locs[key] = node.value_locs[key] = loc
+            return node
+        if isinstance(value, (list, tuple)):
+            seq = Seq(loc)
+            for item in value:
+                seq.append(located(item))
+                seq.item_locs.append(loc)
+            return seq
+        return value
+
+    doc = located(data)
+    if not isinstance(doc, Node):
+        raise ScenarioError(_diag(loc, "a scenario must be a mapping", "give it 'kind: scenario'"))
+    bad = [Diagnostic(at, f"{what} is {value!r}, not a finite number",
+                      "write a finite number: times, durations and thresholds must be finite")
+           for at, value, what in nonfinite(doc)]
+    if bad:
+        raise ScenarioError(bad)
+    return _build(doc, str(where), spec)
+
+
+def _build(data: Node, file: str, spec) -> Scenario:
+    """Validate a located scenario document and build the Scenario (load_scenario's body)."""
+    from ..spec.load import _check_schema
+
     out = Collector(ScenarioError)
     if data.get("source") == "prove":
         out.error(data.at("source"), "this is a prove counterexample, not a simulation scenario",
@@ -289,7 +331,7 @@ def load_scenario(path: str | Path, spec=None) -> Scenario:
         out.raise_if_any()
     _check_schema(data, SCHEMA, out)
     out.raise_if_any()
-    sc = Scenario(name=data["name"], file=str(path), duration_s=float(data["duration_s"]),
+    sc = Scenario(name=data["name"], file=file, duration_s=float(data["duration_s"]),
                   spacecraft={k: dict(v) for k, v in data["spacecraft"].items()},
                   description=data.get("description", ""), outcome=data.get("outcome", ""),
                   fmeca=data.get("fmeca", ""), spec=data.get("spec"), seed=int(data.get("seed", 1)),
