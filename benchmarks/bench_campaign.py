@@ -11,10 +11,10 @@ random FMECA fault, blackouts, bus-exit warnings; ROE plant, event stepping):
   ``LocalCluster`` of 2 worker processes: runs per second and pair-days per second over the
   runs loop (the SQLite commits included), and the extrapolated wall time of 1,000 pair-days
   (the issue's target: <= 120 s on this 2-core machine), and the CPU seconds per pair-day
-  (this process and its reaped workers), whose ratio to the plain sim's does not depend on what
-  else runs on the machine, with the wall time 1,000 pair-days would take on that many free
-  cores (CPU per pair-day x 1,000 / workers: the figure to compare with the target when other
-  work shares the machine);
+  (this process and its reaped workers), which depends less than wall time on what else runs on
+  the machine (not free of it: a busy sibling core moves it by 10-20 % between runs), with the
+  wall time 1,000 pair-days would take on that many free cores (CPU per pair-day x 1,000 /
+  workers: the figure to compare with the target when other work shares the machine);
 * the store's overhead per run: one committed transaction of a typical record;
 * the campaign's own work inside a run's task (executor.run_task: building the scenario from
   the sampled mapping, the results' evaluation and the record), CPU seconds per run besides
@@ -64,7 +64,8 @@ def baseline(campaign, runs: int) -> tuple[float, float, float]:
 
 def cpu_s() -> float:
     """CPU seconds of this process and of its finished (reaped) children: the campaign's workers
-    once their pool or cluster has shut down. Immune to other load on the machine."""
+    once their pool or cluster has shut down. Less sensitive than wall time to other load on the
+    machine (not immune: shared cores and caches slow each instruction)."""
     me = resource.getrusage(resource.RUSAGE_SELF)
     kids = resource.getrusage(resource.RUSAGE_CHILDREN)
     return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
