@@ -57,7 +57,6 @@ formation-error distributions.
 """
 from __future__ import annotations
 
-import copy
 import math
 from collections import Counter
 from typing import Any
@@ -282,18 +281,14 @@ def _num(x: Any) -> Any:
 
 def scenario(campaign, drawn: dict[str, Any], index: int) -> dict:
     """The concrete fleet scenario of run ``index`` from its drawn values (sampling.scenario)."""
-    sc: dict[str, Any] = copy.deepcopy(campaign.base)
+    from .sampling import run_base
+
+    sc = run_base(campaign, drawn, index)
     vary = campaign.vary
 
     def get(name: str, const: Any) -> Any:
         return _num(drawn[name]) if name in drawn else const
 
-    sc["name"] = f"{campaign.name}_run{index}"
-    sc["seed"] = int(drawn["seed"])
-    sc["description"] = (f"Run {index} of campaign {campaign.name!r} (seed {campaign.seed}): "
-                         "replay with visors-logic sim.")
-    if campaign.expect is not None:
-        sc["expect"] = copy.deepcopy(campaign.expect)
     n = int(sc["spacecraft"])
     faults = [dict(f) for f in sc.get("faults") or []]
     taken = {int(f["member"]) for f in faults}

@@ -51,23 +51,7 @@ def figures(records: list[dict], summary: dict, out: Path) -> list[Path]:
     fig.savefig(paths[-1], dpi=90)
     plt.close(fig)
 
-    by = summary["outcome_by_fault_class"]
-    classes = sorted(by, key=lambda fc: -sum(by[fc].values()))[:25]
-    fig, ax = plt.subplots(figsize=(8, max(3.0, 0.3 * len(classes) + 1.5)))
-    left = [0.0] * len(classes)
-    for c in CLASSES:
-        counts = [by[fc].get(c, 0) for fc in classes]
-        if any(counts):
-            ax.barh(classes, counts, left=left, color=COLORS[c], label=c)
-            left = [a + b for a, b in zip(left, counts)]
-    ax.set_xlabel("runs")
-    ax.set_title("Outcome by fault class")
-    ax.tick_params(axis="y", labelsize=7)
-    ax.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
-    paths.append(out / "outcome_by_fault_class.png")
-    fig.savefig(paths[-1], dpi=90)
-    plt.close(fig)
+    paths.append(_outcome_by_fault_class(plt, summary, CLASSES, COLORS, out))
 
     dist = summary["cam_count_distribution"]
     fig, ax = plt.subplots(figsize=(5, 3))
@@ -114,6 +98,28 @@ table{{border-collapse:collapse}}tr:nth-child(even){{background:#f4f4f4}}img{{ma
 """
 
 
+def _outcome_by_fault_class(plt, summary: dict, classes_order, colors: dict, out: Path) -> Path:
+    """The stacked bars of outcome counts per fault class (the 25 commonest classes)."""
+    by = summary["outcome_by_fault_class"]
+    classes = sorted(by, key=lambda fc: -sum(by[fc].values()))[:25]
+    fig, ax = plt.subplots(figsize=(8, max(3.0, 0.3 * len(classes) + 1.5)))
+    left = [0.0] * len(classes)
+    for c in classes_order:
+        counts = [by[fc].get(c, 0) for fc in classes]
+        if any(counts):
+            ax.barh(classes, counts, left=left, color=colors[c], label=c)
+            left = [a + b for a, b in zip(left, counts)]
+    ax.set_xlabel("runs")
+    ax.set_title("Outcome by fault class")
+    ax.tick_params(axis="y", labelsize=7)
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    path = out / "outcome_by_fault_class.png"
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
 def _hist(plt, values: list, bins: int, color: str, xlabel: str, title: str, path: Path,
           mark: tuple[float, str] | None = None) -> Path:
     fig, ax = plt.subplots(figsize=(6, 3.5))
@@ -153,23 +159,7 @@ def fleet_figures(records: list[dict], summary: dict, out: Path) -> list[Path]:
         _hist(plt, [r["delta_v_mm_s"] for r in ok], 30, "#16a085", "total delta-v of the fleet [mm/s]",
               "Delta-v per run", out / "delta_v.png"),
     ]
-    by = summary["outcome_by_fault_class"]
-    classes = sorted(by, key=lambda fc: -sum(by[fc].values()))[:25]
-    fig, ax = plt.subplots(figsize=(8, max(3.0, 0.3 * len(classes) + 1.5)))
-    left = [0.0] * len(classes)
-    for c in FLEET_CLASSES:
-        counts = [by[fc].get(c, 0) for fc in classes]
-        if any(counts):
-            ax.barh(classes, counts, left=left, color=FLEET_COLORS[c], label=c)
-            left = [a + b for a, b in zip(left, counts)]
-    ax.set_xlabel("runs")
-    ax.set_title("Outcome by fault class")
-    ax.tick_params(axis="y", labelsize=7)
-    ax.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
-    paths.append(out / "outcome_by_fault_class.png")
-    fig.savefig(paths[-1], dpi=90)
-    plt.close(fig)
+    paths.append(_outcome_by_fault_class(plt, summary, FLEET_CLASSES, FLEET_COLORS, out))
     return paths
 
 

@@ -45,25 +45,32 @@ def _num(x: Any) -> Any:
     return x
 
 
+def run_base(campaign: Campaign, drawn: dict[str, Any], index: int) -> dict:
+    """Run ``index``'s scenario before what varies: a copy of the base with the run's name, its
+    drawn seed, a description that says how to replay it, and the campaign's expectations."""
+    sc: dict[str, Any] = copy.deepcopy(campaign.base)
+    sc["name"] = f"{campaign.name}_run{index}"
+    sc["seed"] = int(drawn["seed"])
+    sc["description"] = (f"Run {index} of campaign {campaign.name!r} (seed {campaign.seed}): "
+                         "replay with visors-logic sim.")
+    if campaign.expect is not None:
+        sc["expect"] = copy.deepcopy(campaign.expect)
+    return sc
+
+
 def scenario(campaign: Campaign, u: np.ndarray, index: int) -> dict:
     """The concrete scenario of latent vector ``u`` (run ``index`` names it)."""
     drawn = values(campaign, u)
     if campaign.kind == "fleet":
         from . import fleet
         return fleet.scenario(campaign, drawn, index)
-    sc: dict[str, Any] = copy.deepcopy(campaign.base)
+    sc = run_base(campaign, drawn, index)
     vary = campaign.vary
 
     def get(name: str, const: Any) -> Any:
         """The drawn value of a parameter, or the constant written in the campaign."""
         return _num(drawn[name]) if name in drawn else const
 
-    sc["name"] = f"{campaign.name}_run{index}"
-    sc["seed"] = int(drawn["seed"])
-    sc["description"] = (f"Run {index} of campaign {campaign.name!r} (seed {campaign.seed}): "
-                         f"replay with visors-logic sim.")
-    if campaign.expect is not None:
-        sc["expect"] = copy.deepcopy(campaign.expect)
     sc.pop("outcome", None)
     faults = list(sc.get("faults") or [])
     for i, f in enumerate(vary.get("faults") or []):
