@@ -237,6 +237,12 @@ def _exclude(flags: np.ndarray, t: float, excluded_at: np.ndarray, base_mask: np
     return made
 
 
+def _used(excluded_at: np.ndarray, base_mask: np.ndarray, others: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """After exclusions: each observer's centre mask (N, N-1) and its Eq. 13 cost weights."""
+    keep = np.isnan(excluded_at[np.arange(len(others))[:, None], others])
+    return base_mask & keep, keep.astype(float)
+
+
 def _schedules(cfg: FleetConfig, refs: np.ndarray, a: np.ndarray, q: np.ndarray, r: np.ndarray) -> list[list[int]]:
     n, dim = cfg.n, cfg.dim
     out: list[list[int]] = []
@@ -380,11 +386,8 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
                 logic.tick(t_fd, ok_now if t_fd > t - 1e-9 else ok_before)
                 fd_next += 1
                 if by_spec and _exclude(logic.lost, t_fd, excluded_at, base_mask, others):
-                    keep = np.isnan(excluded_at[rows[:, None], others])
-                    mask = base_mask & keep
-                    use = keep.astype(float)
-                    n_used = mask.sum(axis=1)
-                    ctrl.authority = own_authority(cfg.weighting, q_of, n_used, n_remote)
+                    mask, use = _used(excluded_at, base_mask, others)
+                    ctrl.authority = own_authority(cfg.weighting, q_of, mask.sum(axis=1), n_remote)
             ok_before = ok_now
             logic_wall += time.perf_counter() - tl
         if k == total_ticks:
@@ -452,11 +455,8 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
             costs = (eloc * eloc).sum(axis=1) + (rerr * rerr).sum(axis=(1, 2))  # Eq. 13, unweighted
         mon.observe(te, others, rerr, costs, targets_k, nis_k)
         if exclude and _exclude(mon.div_alarm | mon.nis_alarm, te, excluded_at, base_mask, others):
-            keep = np.isnan(excluded_at[rows[:, None], others])
-            mask = base_mask & keep
-            use = keep.astype(float)
-            n_used = mask.sum(axis=1)
-            ctrl.authority = own_authority(cfg.weighting, q_of, n_used, n_remote)
+            mask, use = _used(excluded_at, base_mask, others)
+            ctrl.authority = own_authority(cfg.weighting, q_of, mask.sum(axis=1), n_remote)
         centres = pos + xc[:, :dim]
         est = np.sqrt(np.mean((xs[:, :, :dim] - (pos[others] - pos[:, None, :])) ** 2, axis=(1, 2)))
         c_true = (pos - refs_p).mean(axis=0)

@@ -37,7 +37,8 @@ from __future__ import annotations
 
 import copy
 import math
-from dataclasses import replace
+from dataclasses import fields, replace
+from typing import Any
 
 from ..runtime.messages import StateOfHealth
 from . import gnc as G
@@ -45,12 +46,15 @@ from . import gnc as G
 NAV_SLOT_S = 10.0
 
 
+_SOH_FIELDS = tuple(f.name for f in fields(StateOfHealth))
+
+
 def _with_seq(message, seq: int):
     """``dataclasses.replace(message, seq=seq)``; a state of health (every message a quiet skip
-    repeats) built directly, without replace's field introspection."""
+    repeats) built from its field list, read once, without replace's per-call introspection."""
     if type(message) is StateOfHealth:
-        return StateOfHealth(message.sender, seq, message.maneuver_planning_ok, message.maneuver_execution_ok,
-                             message.role, message.mode, message.regime, message.epoch)
+        values: list[Any] = [seq if f == "seq" else getattr(message, f) for f in _SOH_FIELDS]
+        return StateOfHealth(*values)
     return replace(message, seq=seq)
 
 
