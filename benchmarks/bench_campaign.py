@@ -26,11 +26,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import resource
 import sqlite3
 import tempfile
 import time
 from pathlib import Path
+
+import _campaign_bench as bench  # benchmarks/ is on sys.path when a benchmark is run as a script
 
 ROOT = Path(__file__).resolve().parents[1]
 CAMPAIGN = ROOT / "scenarios" / "campaigns" / "visors_pair_day.yaml"
@@ -39,52 +40,31 @@ DAY = 86400.0
 
 def baseline(campaign, runs: int) -> tuple[float, float, float]:
     """Wall seconds of the campaign's first ``runs`` runs as plain sims, one after another
-    (scenario file, load, run, evaluate: what ``visors-logic sim`` does), and their pair-days."""
-    from visors_logic.campaign.sampling import run_scenario_dict, scenario_yaml
+    (scenario file, load, run, evaluate: what ``visors-logic sim`` does), their pair-days and CPU
+    seconds."""
     from visors_logic.sim import results as R
     from visors_logic.sim.engine import run_scenario
     from visors_logic.sim.scenario import load_scenario
     from visors_logic.spec.load import load_spec
 
     spec = load_spec(campaign.spec_dir)
-    wall = days = 0.0
-    c0 = time.process_time()
-    with tempfile.TemporaryDirectory() as tmp:
-        for i in range(runs):
-            where = Path(tmp) / f"run{i}.yaml"
-            where.write_text(scenario_yaml(run_scenario_dict(campaign, i), campaign, where), encoding="utf-8")
-            t0 = time.perf_counter()
-            sc = load_scenario(where, spec)
-            result = run_scenario(sc, spec)
-            R.evaluate(result)
-            wall += time.perf_counter() - t0
-            days += sc.duration_s / DAY
-    return wall, days, time.process_time() - c0
+
+    def simulate(where: Path) -> float:
+        sc = load_scenario(where, spec)
+        R.evaluate(run_scenario(sc, spec))
+        return sc.duration_s / DAY
+
+    return bench.baseline(campaign, runs, simulate)
 
 
-def cpu_s() -> float:
-    """CPU seconds of this process and of its finished (reaped) children: the campaign's workers
-    once their pool or cluster has shut down. Less sensitive than wall time to other load on the
-    machine (not immune: shared cores and caches slow each instruction)."""
-    me = resource.getrusage(resource.RUSAGE_SELF)
-    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
-
-
-def campaign_run(runs: int, extra: list[str]) -> dict:
-    from visors_logic.cli import main
-
-    with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "out"
-        t0 = time.perf_counter()
-        main(["-q", "campaign", str(CAMPAIGN), "--out", str(out), "--runs", str(runs), *extra])
-        total = time.perf_counter() - t0
-        summary = json.loads((out / "summary.json").read_text())
-    loop = summary["wall_s_this_invocation"]
-    days = summary["simulated_pair_days"]
-    return {"runs": runs, "wall_s_runs": round(loop, 3), "wall_s_command": round(total, 3),
+def campaign_run(runs: int, config: bench.Configuration) -> tuple[dict, float]:
+    """The campaign's figures in ``config`` and its CPU seconds."""
+    m = bench.measure(CAMPAIGN, runs, config)
+    loop = m.wall_s_runs
+    days = m.summary["simulated_pair_days"]
+    return {"runs": runs, "wall_s_runs": round(loop, 3), "wall_s_command": round(m.wall_s_command, 3),
             "runs_per_s": round(runs / loop, 4), "pair_days_per_s": round(days / loop, 4),
-            "extrapolated_1000_pair_days_s": round(1000 * loop / days, 1), "outcomes": summary["outcomes"]}
+            "extrapolated_1000_pair_days_s": round(1000 * loop / days, 1), "outcomes": m.summary["outcomes"]}, m.cpu_s
 
 
 def store_overhead(n: int = 300) -> float:
@@ -152,27 +132,12 @@ def main() -> None:
     base_rate = base_days / base_s
     print(f"baseline: the same {args.runs} runs as plain sims, one after another: {base_s / base_days:.2f} s "
           f"per pair-day ({base_rate:.3f} pair-days/s)")
-    print(f"  CPU {base_cpu / base_days:.2f} s per pair-day; load average {open('/proc/loadavg').read().split()[0]}")
+    print(f"  CPU {base_cpu / base_days:.2f} s per pair-day; load average {bench.load_average()}")
     figures: dict = {"baseline_sim_s_per_pair_day": round(base_s / base_days, 3),
                      "baseline_cpu_s_per_pair_day": round(base_cpu / base_days, 3), "configurations": {}}
-    configs = [("1 worker (in process)", ["--workers", "1"]), ("2 local processes", ["--workers", "2"])]
-    n_workers = {"1 worker (in process)": 1, "2 local processes": 2, "Dask LocalCluster, 2 worker processes": 2}
-    try:
-        import distributed  # noqa: F401
-        configs.append(("Dask LocalCluster, 2 worker processes", ["dask"]))
-    except ImportError:
-        print("distributed is not installed: no Dask figure")
-    for label, extra in configs:
-        workers = n_workers[label]
-        c0 = cpu_s()
-        if extra == ["dask"]:
-            from distributed import LocalCluster
-            with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                              dashboard_address=None) as cluster:
-                r = campaign_run(args.runs, ["--scheduler", cluster.scheduler_address])
-        else:
-            r = campaign_run(args.runs, extra)
-        cpu = cpu_s() - c0  # for Dask: the cluster's start-up and shut-down included
+    for config in bench.configurations():
+        label, workers = config.label, config.workers
+        r, cpu = campaign_run(args.runs, config)
         r["ratio_to_plain_sim"] = round(r["pair_days_per_s"] / base_rate, 3)
         r["cpu_s_per_pair_day"] = round(cpu / args.runs, 3)
         r["cpu_ratio_to_plain_sim"] = round((base_cpu / base_days) / (cpu / args.runs), 3)
@@ -181,7 +146,7 @@ def main() -> None:
         # cluster start-up, report -- spread over these runs only, so pessimistic): independent
         # of other load on the machine
         r["extrapolated_1000_pair_days_s_from_cpu"] = round(1000 * (cpu / args.runs) / workers, 1)
-        r["load_average"] = float(open("/proc/loadavg").read().split()[0])
+        r["load_average"] = bench.load_average()
         figures["configurations"][label] = r
         print(f"{label}: {r['runs']} pair-days in {r['wall_s_runs']:.1f} s (command {r['wall_s_command']:.1f} s): "
               f"{r['runs_per_s']:.3f} runs/s, {r['pair_days_per_s']:.3f} pair-days/s = "

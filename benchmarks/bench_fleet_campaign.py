@@ -22,61 +22,38 @@ import argparse
 import datetime
 import json
 import os
-import resource
-import tempfile
-import time
 from pathlib import Path
+
+import _campaign_bench as bench  # benchmarks/ is on sys.path when a benchmark is run as a script
 
 ROOT = Path(__file__).resolve().parents[1]
 CAMPAIGN = ROOT / "scenarios" / "campaigns" / "aff_sixteen.yaml"
 RESULT = ROOT / "benchmarks" / "results" / "fleet_campaign.json"
 
 
-def load_average() -> float:
-    return float(open("/proc/loadavg").read().split()[0])
-
-
-def cpu_s() -> float:
-    """CPU seconds of this process and of its finished (reaped) children."""
-    me = resource.getrusage(resource.RUSAGE_SELF)
-    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
-
-
 def baseline(campaign, runs: int) -> tuple[float, float]:
     """Wall and CPU seconds of the campaign's first ``runs`` runs as plain fleet sims."""
-    from visors_logic.campaign.sampling import run_scenario_dict, scenario_yaml
     from visors_logic.fleet.scenario import evaluate, load
     from visors_logic.fleet.sim import run
 
-    wall = 0.0
-    c0 = cpu_s()
-    with tempfile.TemporaryDirectory() as tmp:
-        for i in range(runs):
-            where = Path(tmp) / f"run{i}.yaml"
-            where.write_text(scenario_yaml(run_scenario_dict(campaign, i), campaign, where), encoding="utf-8")
-            t0 = time.perf_counter()
-            sc = load(where)
-            evaluate(sc, run(sc.config))
-            wall += time.perf_counter() - t0
-    return wall, cpu_s() - c0
+    def simulate(where: Path) -> float:
+        sc = load(where)
+        evaluate(sc, run(sc.config))
+        return 1.0
+
+    wall, _runs, cpu = bench.baseline(campaign, runs, simulate)
+    return wall, cpu
 
 
-def campaign_run(runs: int, extra: list[str]) -> dict:
-    from visors_logic.cli import main
-
-    with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "out"
-        t0 = time.perf_counter()
-        main(["-q", "campaign", str(CAMPAIGN), "--out", str(out), "--runs", str(runs), *extra])
-        total = time.perf_counter() - t0
-        summary = json.loads((out / "summary.json").read_text())
-    loop = summary["wall_s_this_invocation"]
-    return {"runs": runs, "wall_s_runs": round(loop, 3), "wall_s_command": round(total, 3),
+def campaign_run(runs: int, config: bench.Configuration) -> tuple[dict, float]:
+    """The campaign's figures in ``config`` and its CPU seconds."""
+    m = bench.measure(CAMPAIGN, runs, config)
+    loop, summary = m.wall_s_runs, m.summary
+    return {"runs": runs, "wall_s_runs": round(loop, 3), "wall_s_command": round(m.wall_s_command, 3),
             "runs_per_s": round(runs / loop, 5), "s_per_run": round(loop / runs, 2),
             "outcomes": {k: v for k, v in summary["outcomes"].items() if v},
             "rms_formation_error_m_median": summary["fleet"]["rms_formation_error_m"]["median"],
-            "false_alarms": summary["fleet"]["false_alarms"]}
+            "false_alarms": summary["fleet"]["false_alarms"]}, m.cpu_s
 
 
 def main() -> None:
@@ -88,7 +65,7 @@ def main() -> None:
     from visors_logic.campaign.model import load_campaign
 
     campaign = load_campaign(CAMPAIGN)
-    load0 = load_average()
+    load0 = bench.load_average()
     base_s, base_cpu = baseline(campaign, args.baseline_runs)
     base_rate = args.baseline_runs / base_s
     print(f"baseline: {args.baseline_runs} plain fleet sims (16 spacecraft, 1 h): {base_s / args.baseline_runs:.1f} s "
@@ -100,27 +77,13 @@ def main() -> None:
                      "runs_per_s": round(base_rate, 5), "cpu_s_per_run": round(base_cpu / args.baseline_runs, 2),
                      "load_average_before": load0},
         "configurations": {}}
-    configs: list[tuple[str, list[str], int]] = [("1 worker (in process)", ["--workers", "1"], 1),
-                                                 ("2 local processes", ["--workers", "2"], 2)]
-    try:
-        import distributed  # noqa: F401
-        configs.append(("Dask LocalCluster, 2 worker processes", ["dask"], 2))
-    except ImportError:
-        print("distributed is not installed: no Dask figure")
-    for label, extra, _workers in configs:
-        c0 = cpu_s()
-        if extra == ["dask"]:
-            from distributed import LocalCluster
-            with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                              dashboard_address=None) as cluster:
-                r = campaign_run(args.runs, ["--scheduler", cluster.scheduler_address])
-        else:
-            r = campaign_run(args.runs, extra)
-        cpu = cpu_s() - c0  # for Dask: the cluster's start-up and shut-down included
+    for config in bench.configurations():
+        label = config.label
+        r, cpu = campaign_run(args.runs, config)
         r["ratio_to_plain_sim"] = round(r["runs_per_s"] / base_rate, 3)
         r["cpu_s_per_run"] = round(cpu / args.runs, 2)
         r["cpu_ratio_to_plain_sim"] = round((base_cpu / args.baseline_runs) / (cpu / args.runs), 3)
-        r["load_average_after"] = load_average()
+        r["load_average_after"] = bench.load_average()
         figures["configurations"][label] = r
         print(f"{label}: {r['runs']} runs in {r['wall_s_runs']:.1f} s (command {r['wall_s_command']:.1f} s): "
               f"{r['runs_per_s']:.4f} runs/s = {r['ratio_to_plain_sim']:.2f} x the plain sim; CPU "
