@@ -19,6 +19,7 @@ ratio = baseline median / case median (higher is faster). All cases propagate on
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import statistics
@@ -31,8 +32,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from visors_logic.sim.constants import J2_EARTH, MU_EARTH_M3_S2, R_EARTH_M  # noqa: E402
-from visors_logic.sim.elements import (deputy_state_from_roe, kepler_to_state,  # noqa: E402
-                                       sun_synchronous_inclination)
+from visors_logic.sim.elements import deputy_state_from_roe, kepler_to_state, sun_synchronous_inclination  # noqa: E402
 from visors_logic.sim.roe import ChiefOrbit, RelativeOrbitModel  # noqa: E402
 from visors_logic.sim.safety import next_time_below  # noqa: E402
 from visors_logic.sim.truth import propagate  # noqa: E402
@@ -123,7 +123,7 @@ def main() -> None:
         many = np.array([kepler_to_state(A_M, 1e-3, INC, 0.3, 0.0, 0.01 * k) for k in range(n_sc)])
         for kernel in ("scalar", "numpy"):
             steps = 600
-            times = timed(lambda: propagate(many, 0.0088, float(steps), step_s=1.0, kernel=kernel), 3)
+            times = timed(functools.partial(propagate, many, 0.0088, float(steps), step_s=1.0, kernel=kernel), 3)
             report(f"kernel_{kernel}_N{n_sc}", times, None,
                    us_per_spacecraft_step=round(statistics.median(times) / (steps * n_sc) * 1e6, 2))
 

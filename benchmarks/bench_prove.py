@@ -44,9 +44,9 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from visors_logic.spec.load import load_spec  # noqa: E402
-from visors_logic.verify.prove import Options, Prover  # noqa: E402
 from visors_logic.verify import engine  # noqa: E402
 from visors_logic.verify.properties import catalogue  # noqa: E402
+from visors_logic.verify.prove import Options, Prover  # noqa: E402
 
 SPEC = REPO / "spec" / "visors"
 RESULTS = REPO / "benchmarks" / "results" / "prove.json"

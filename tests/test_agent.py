@@ -16,8 +16,6 @@ here: the harness ticks until the diagnosis appears, within a bound.
 """
 from __future__ import annotations
 
-import pytest
-
 from visors_logic import Agent, GroundCommand
 from visors_logic.runtime.messages import RoleSwitchCommand, ShutdownNotice, StateOfHealth
 
@@ -300,7 +298,7 @@ def test_sudden_silence_switches_no_role(runtime):
     f.link = False
     f.tick()                   # the messages sent just before the blackout still arrive here
     last_heard = f.t - 1
-    n = f.until(lambda outs: not f.dsc.statuses["isl_connected"] or not f.osc.statuses["isl_connected"])
+    f.until(lambda outs: not f.dsc.statuses["isl_connected"] or not f.osc.statuses["isl_connected"])
     # disconnected exactly when the silence exceeds 2 minutes ([FM] Table 3), on both sides
     assert f.t - 1 - last_heard == 121
     assert not f.dsc.statuses["isl_connected"] and not f.osc.statuses["isl_connected"]

@@ -14,12 +14,13 @@ samples t0, t0+1, ..., counts from the sample t0+k with k >= persistence. So 60 
 from __future__ import annotations
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from visors_logic import load_spec
 from visors_logic.runtime.detection import FaultDetector
 
-from spec_helpers import copy_spec, nominal_telemetry, patch, healthy_statuses
+from spec_helpers import copy_spec, healthy_statuses, nominal_telemetry, patch
 
 HOT, PRESSED = 50.5, 5.5         # just beyond [FM] Table 3 thresholds
 AT_TEMP, AT_PRESSURE = 50.0, 5.0  # exactly at the threshold: not "greater than"

@@ -9,7 +9,8 @@ import builtins
 import operator
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from visors_logic.spec import expr as E
 

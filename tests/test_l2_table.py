@@ -14,7 +14,7 @@ import pytest
 from visors_logic import Runtime
 from visors_logic.cli import main as cli_main
 
-from spec_helpers import FIG13_INPUTS, SUBSYSTEM_ERRORS, COLLISION_RISK, fig13_lookup, fig13_rows, healthy_statuses
+from spec_helpers import COLLISION_RISK, FIG13_INPUTS, SUBSYSTEM_ERRORS, fig13_lookup, fig13_rows, healthy_statuses
 
 ALL_BITS = list(itertools.product((False, True), repeat=7))
 AUTONOMOUS = ("autonomous_nominal", "autonomous_offnominal")
@@ -133,12 +133,13 @@ def test_runtime_is_congruent_for_mirrored_views(runtime):
 def test_l2_follows_an_edited_table(tmp_path):
     """The runtime reads the table from the spec (a ground-reconfigurable parameter, [FM]):
     editing row 4's mode response changes the decision for exactly the inputs of row 4."""
-    from spec_helpers import copy_spec, patch
     from visors_logic import load_spec
 
+    from spec_helpers import copy_spec, patch
+
     d = copy_spec(tmp_path / "spec")
-    patch(d, "fault_response.yaml", '{when: "11100--", if_active: no_switch, if_passive: no_switch, mode: switch_to_safe',
-          '{when: "11100--", if_active: no_switch, if_passive: no_switch, mode: revert_to_standby')
+    row4 = '{when: "11100--", if_active: no_switch, if_passive: no_switch, mode: '
+    patch(d, "fault_response.yaml", row4 + "switch_to_safe", row4 + "revert_to_standby")
     rt = Runtime(load_spec(d))
     on, cycles = no_power_cycles(rt)
     for bits in ALL_BITS:
@@ -259,8 +260,9 @@ def test_first_matching_row_wins(tmp_path, where):
     """The table is read top-down: the first row whose bits all match is selected ([FM]:
     "The row which has all matching binary values will be selected"). An extra overlapping
     row added first takes over its inputs; added last it never matches first."""
-    from spec_helpers import copy_spec, patch
     from visors_logic import load_spec
+
+    from spec_helpers import copy_spec, patch
 
     extra = '    - {when: "11-----", if_active: no_switch, if_passive: no_switch, mode: switch_to_safe, priority: 90}\n'
     d = copy_spec(tmp_path / "spec")

@@ -19,7 +19,8 @@ from pathlib import Path
 
 import pytest
 import yaml
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from visors_logic import SpecError, load_spec
 from visors_logic.spec.yamlsource import load_yaml

@@ -78,7 +78,7 @@ def all_autonomous_firings(runtime):
 
 def test_safe_is_left_autonomously_only_to_escape(runtime):
     seen = set()
-    for mode, trigger, role, regime, variables, (after, _, taken) in all_autonomous_firings(runtime):
+    for mode, trigger, role, regime, variables, (after, _, _taken) in all_autonomous_firings(runtime):
         if mode == "safe":
             assert after in ("safe", "escape"), (trigger, role, regime, variables, after)
             seen.add(after)
@@ -86,7 +86,7 @@ def test_safe_is_left_autonomously_only_to_escape(runtime):
 
 
 def test_preliminary_operations_to_standby_only_by_command(runtime):
-    for mode, trigger, role, regime, variables, (after, _, _) in all_autonomous_firings(runtime):
+    for mode, trigger, _role, _regime, _variables, (after, _, _) in all_autonomous_firings(runtime):
         if mode == "preliminary_operations":
             assert after != "standby", trigger
     after, _, taken = runtime.modes.fire("preliminary_operations", make_vars(runtime.spec),
@@ -96,7 +96,7 @@ def test_preliminary_operations_to_standby_only_by_command(runtime):
 
 
 def test_standby_to_transfer_only_by_command(runtime):
-    for mode, trigger, role, regime, variables, (after, _, _) in all_autonomous_firings(runtime):
+    for mode, trigger, _role, _regime, _variables, (after, _, _) in all_autonomous_firings(runtime):
         if mode == "standby":
             assert after != "transfer", trigger
     for regime in REGIMES:
@@ -107,7 +107,7 @@ def test_standby_to_transfer_only_by_command(runtime):
 
 
 def test_safe_to_standby_only_by_command(runtime):
-    for mode, trigger, role, regime, variables, (after, _, _) in all_autonomous_firings(runtime):
+    for mode, _trigger, _role, _regime, _variables, (after, _, _) in all_autonomous_firings(runtime):
         if mode == "safe":
             assert after != "standby"
     for regime in REGIMES:
@@ -146,7 +146,7 @@ def test_safe_to_escape_only_without_a_cam_in_the_episode(runtime, regime):
 
 
 def test_no_autonomous_escape_after_a_cam_from_any_mode(runtime):
-    for mode, trigger, role, regime, variables, (after, _, _) in all_autonomous_firings(runtime):
+    for mode, trigger, _role, _regime, variables, (after, _, _) in all_autonomous_firings(runtime):
         if var(runtime.spec, variables, "cam_done") and mode != "escape":
             assert after != "escape", (mode, trigger)
 
@@ -195,7 +195,7 @@ def test_no_autonomous_mode_change_in_ground_controlled(runtime, trigger):
 
 
 def test_every_autonomous_trigger_is_checked_in_ground_controlled(runtime):
-    for mode, trigger, role, regime, variables, result in all_autonomous_firings(runtime):
+    for mode, trigger, _role, regime, variables, result in all_autonomous_firings(runtime):
         if regime == "ground_controlled":
             assert result == (mode, variables, None), (mode, trigger)
 

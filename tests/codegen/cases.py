@@ -4,7 +4,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import random
-from typing import Iterator
+from collections.abc import Iterator
 
 from visors_logic.codegen.model import Model
 from visors_logic.spec import expr as E

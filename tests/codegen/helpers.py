@@ -8,8 +8,9 @@ import re
 import shutil
 import subprocess
 import sys
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import pytest
 
@@ -155,7 +156,10 @@ class CLib:
                        self.sub_on, self.cycles, episode_priority, ctypes.byref(d))
         rules = self.m.fr.l1.rules
         level = LEVELS[d.rule_level]
-        rule = {"none": "", "L3": "l3", "L2": f"l2.row{d.rule}"}.get(level) if level != "L1" else f"l1.{rules[d.rule].status}"
+        if level == "L1":
+            rule = f"l1.{rules[d.rule].status}"
+        else:
+            rule = {"none": "", "L3": "l3", "L2": f"l2.row{d.rule}"}.get(level)
         action = None
         if d.subsystem >= 0:
             action = {"subsystem": self.m.subsystems[d.subsystem], "action": ACTIONS[d.action]}
@@ -189,7 +193,7 @@ class CLib:
         return bool(self.accept_fn(message_epoch, epoch, self.mode_index[mode], self.role_index[role],
                                    self.regime_index[regime], self.vars, self.statuses))
 
-    def fd(self, period_s: float) -> "CFd":
+    def fd(self, period_s: float) -> CFd:
         return CFd(self, period_s)
 
 

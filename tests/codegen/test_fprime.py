@@ -22,7 +22,8 @@ def _fpp_model(fpp: str):
     for name, body in re.findall(r"^  enum (\w+): U8 \{\n(.*?)^  \}", fpp, re.S | re.M):
         enums[name] = {c: int(v) for c, v in re.findall(r"^    (\w+) = (\d+)$", body, re.M)}
     constants = {n: int(v) for n, v in re.findall(r"^  constant (\w+) = (\d+)$", fpp, re.M)}
-    arrays = {n: (constants[size], elem) for n, size, elem in re.findall(r"^  array (\w+) = \[(\w+)\] (\w+)$", fpp, re.M)}
+    arrays = {n: (constants[size], elem)
+              for n, size, elem in re.findall(r"^  array (\w+) = \[(\w+)\] (\w+)$", fpp, re.M)}
     params = {}
     for comp, body in re.findall(r"^  passive component (\w+) \{\n(.*?)^  \}", fpp, re.S | re.M):
         for name, typ, default in re.findall(r"^    param (\w+): (\w+) \\\n      default (.+)$", body, re.M):

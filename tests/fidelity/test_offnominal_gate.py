@@ -112,7 +112,7 @@ def test_generated_python_module_honours_the_gate(visors_spec, tmp_path):
         spec.loader.exec_module(module)
         namespace = vars(module)
         assert namespace["OFFNOMINAL_GATE"] == gate
-        for first, second, _, _ in SCENARIOS.values():
+        for _, second, _, _ in SCENARIOS.values():
             for prio in (-1, 20, 60, 70, 80, 100):
                 statuses = healthy(visors_spec, **second)
                 on, cycles = (True,) * len(rt.subsystems), (0,) * len(rt.subsystems)

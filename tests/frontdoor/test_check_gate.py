@@ -31,9 +31,12 @@ def check_error(cli, spec: Path, *extra):
 
 
 @pytest.mark.parametrize("old,new,file,message", [
-    ("value: 50.0, persistence_s: 60", "value: .nan, persistence_s: 60", "monitors.yaml", "is nan, not a finite number"),
-    ("value: 50.0, persistence_s: 60", "value: 50.0, persistence_s: .inf", "monitors.yaml", "is inf, not a finite number"),
-    ("value: 50.0, persistence_s: 60", "value: -.inf, persistence_s: 60", "monitors.yaml", "is -inf, not a finite number"),
+    ("value: 50.0, persistence_s: 60", "value: .nan, persistence_s: 60", "monitors.yaml",
+     "is nan, not a finite number"),
+    ("value: 50.0, persistence_s: 60", "value: 50.0, persistence_s: .inf", "monitors.yaml",
+     "is inf, not a finite number"),
+    ("value: 50.0, persistence_s: 60", "value: -.inf, persistence_s: 60", "monitors.yaml",
+     "is -inf, not a finite number"),
     ("  priority: 100\n", "  priority: 4294967296\n", "fault_response.yaml", "int32_t"),
     ("power_cycle_limit: 3", "power_cycle_limit: 256", "fault_response.yaml", "uint8_t"),
     ("value: 50.0, persistence_s: 60", "value: 18014398509481985, persistence_s: 60", "monitors.yaml", "double"),

@@ -72,8 +72,10 @@ def trace(tmp_path, mismatch=False):
     text = TRACE.format(spec=VISORS)
     if mismatch:  # the trace expects a second step the replay does not reproduce
         text += ("- step: 1\n  members:\n"
-                 "  - {id: dsc, bus: fine_reference_point, app_running: true, mode: escape, role: passive, regime: ground_controlled, epoch: 0}\n"
-                 "  - {id: osc, bus: fine_reference_point, app_running: true, mode: standby, role: active, regime: ground_controlled, epoch: 0}\n")
+                 "  - {id: dsc, bus: fine_reference_point, app_running: true, mode: escape, role: passive, "
+                 "regime: ground_controlled, epoch: 0}\n"
+                 "  - {id: osc, bus: fine_reference_point, app_running: true, mode: standby, role: active, "
+                 "regime: ground_controlled, epoch: 0}\n")
     path = tmp_path / ("bad_trace.yaml" if mismatch else "trace.yaml")
     path.write_text(text)
     return path

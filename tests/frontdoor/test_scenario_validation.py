@@ -89,22 +89,28 @@ def test_missing_scenario_is_bad_input(tmp_path):
 # ---------------------------------------------------------------- replayed traces
 
 
-TRACE = """kind: scenario
-name: cex_probe
-source: prove
-spec: {spec}
-property: formation.never_both_active
-initial:
-- {{id: dsc, bus: fine_reference_point, app_running: true, mode: standby, role: passive, regime: ground_controlled, epoch: 0}}
-- {{id: osc, bus: fine_reference_point, app_running: true, mode: standby, role: active, regime: ground_controlled, epoch: 0}}
-replay:
-- {{t: 0.0, id: dsc, ground: mode__cmd_mode_science, unhealthy: [isl_connected], event: orbit_reached}}
-expected_trace:
-- step: 0
-  members:
-  - {{id: dsc, bus: fine_reference_point, app_running: true, mode: standby, role: passive, regime: ground_controlled, epoch: 0}}
-  - {{id: osc, bus: fine_reference_point, app_running: true, mode: standby, role: active, regime: ground_controlled, epoch: 0}}
-"""
+# the members' state at step 0, one flow mapping a line as `prove` writes them ({{ }}: TRACE is formatted)
+DSC_0 = ("{{id: dsc, bus: fine_reference_point, app_running: true, mode: standby, role: passive, "
+         "regime: ground_controlled, epoch: 0}}")
+OSC_0 = ("{{id: osc, bus: fine_reference_point, app_running: true, mode: standby, role: active, "
+         "regime: ground_controlled, epoch: 0}}")
+TRACE = "\n".join([
+    "kind: scenario",
+    "name: cex_probe",
+    "source: prove",
+    "spec: {spec}",
+    "property: formation.never_both_active",
+    "initial:",
+    "- " + DSC_0,
+    "- " + OSC_0,
+    "replay:",
+    "- {{t: 0.0, id: dsc, ground: mode__cmd_mode_science, unhealthy: [isl_connected], event: orbit_reached}}",
+    "expected_trace:",
+    "- step: 0",
+    "  members:",
+    "  - " + DSC_0,
+    "  - " + OSC_0,
+]) + "\n"
 
 
 def test_a_valid_trace_replays(tmp_path, cli):
@@ -181,7 +187,8 @@ def test_scenario_errors_are_still_spec_errors(tmp_path, spec):
 
 
 def test_app_running_outside_the_hosting_bus_state(tmp_path, spec):
-    path = write(tmp_path, BASE.replace("dsc: {role: passive,", "dsc: {bus: sun_point, app_running: true, role: passive,"))
+    path = write(tmp_path, BASE.replace("dsc: {role: passive,",
+                                        "dsc: {bus: sun_point, app_running: true, role: passive,"))
     assert "runs only in" in refused(path, spec, "app_running: true")
 
 

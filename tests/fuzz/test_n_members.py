@@ -10,7 +10,6 @@ import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from spec_helpers import copy_spec_dir
 
 from visors_logic import GroundCommand, load_spec
 from visors_logic.fuzz import FuzzOptions, run_fuzz
@@ -23,6 +22,7 @@ from visors_logic.runtime.messages import RoleSwitchCommand, StateOfHealth
 from visors_logic.verify.formation import ENV_ASSUMPTIONS, FormationModel
 
 from .conftest import REPO, assert_round_trip, z3_assumption_value
+from spec_helpers import copy_spec_dir
 
 HUB3 = REPO / "spec" / "hub3"
 HUB4 = REPO / "spec" / "hub4"

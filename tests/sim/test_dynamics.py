@@ -9,14 +9,36 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from visors_logic.sim.constants import (J2_EARTH, MU_EARTH_M3_S2, OMEGA_EARTH_RAD_S, R_EARTH_M,
-                                        SUN_SYNCHRONOUS_RATE_RAD_S, VALLADO_ATMOSPHERE)
-from visors_logic.sim.elements import (KeplerianElements, kepler_to_state, mean_motion,
-                                       nonsingular_from_roe, roe_from_nonsingular,
-                                       state_to_nonsingular, sun_synchronous_inclination, wrap_pi)
+from visors_logic.sim.constants import (
+    J2_EARTH,
+    MU_EARTH_M3_S2,
+    OMEGA_EARTH_RAD_S,
+    R_EARTH_M,
+    SUN_SYNCHRONOUS_RATE_RAD_S,
+    VALLADO_ATMOSPHERE,
+)
+from visors_logic.sim.elements import (
+    KeplerianElements,
+    kepler_to_state,
+    mean_motion,
+    nonsingular_from_roe,
+    roe_from_nonsingular,
+    state_to_nonsingular,
+    sun_synchronous_inclination,
+    wrap_pi,
+)
 from visors_logic.sim.roe import decay_rate
-from visors_logic.sim.truth import (ForceModel, Impulse, acceleration, apply_impulse_rtn,
-                                    eci_to_rtn, propagate, rtn_basis, rtn_to_eci, specific_energy)
+from visors_logic.sim.truth import (
+    ForceModel,
+    Impulse,
+    acceleration,
+    apply_impulse_rtn,
+    eci_to_rtn,
+    propagate,
+    rtn_basis,
+    rtn_to_eci,
+    specific_energy,
+)
 
 from .scenarios import A_600_M, B_CHIEF, B_DEPUTY, INC_SSO_RAD, chief_state, formation, standby_roe
 

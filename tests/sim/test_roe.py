@@ -8,15 +8,22 @@ import numpy as np
 import pytest
 
 from visors_logic.sim.constants import J2_EARTH, MU_EARTH_M3_S2, R_EARTH_M
-from visors_logic.sim.elements import (kepler_to_state, mean_motion, roe_from_states,
-                                       state_to_nonsingular)
-from visors_logic.sim.roe import (ChiefOrbit, RelativeOrbitModel, decay_rate,
-                                  differential_drag_rate, gve_matrix, mean_radius,
-                                  mean_state_from_truth, nodal_period, roe_to_rtn, rtn_to_roe)
+from visors_logic.sim.elements import kepler_to_state, mean_motion, roe_from_states, state_to_nonsingular
+from visors_logic.sim.roe import (
+    ChiefOrbit,
+    RelativeOrbitModel,
+    decay_rate,
+    differential_drag_rate,
+    gve_matrix,
+    mean_radius,
+    mean_state_from_truth,
+    nodal_period,
+    roe_to_rtn,
+    rtn_to_roe,
+)
 from visors_logic.sim.truth import ForceModel, Impulse, apply_impulse_rtn, eci_to_rtn, propagate
 
-from .scenarios import (A_600_M, B_CHIEF, B_DEPUTY, INC_SSO_RAD, chief_state, ei_roe, formation,
-                        standby_roe)
+from .scenarios import A_600_M, B_CHIEF, B_DEPUTY, INC_SSO_RAD, chief_state, ei_roe, formation, standby_roe
 
 DAY_S = 86400.0
 BALLISTIC = (B_CHIEF, B_DEPUTY)

@@ -11,8 +11,13 @@ from hypothesis import strategies as st
 
 from visors_logic.sim.elements import orbital_period
 from visors_logic.sim.roe import ChiefOrbit, RelativeOrbitModel, mean_state_from_truth
-from visors_logic.sim.safety import (min_rn_separation, min_rn_separation_roe,
-                                     min_rn_separation_sampled, next_time_below, rn_margin)
+from visors_logic.sim.safety import (
+    min_rn_separation,
+    min_rn_separation_roe,
+    min_rn_separation_sampled,
+    next_time_below,
+    rn_margin,
+)
 from visors_logic.sim.truth import eci_to_rtn, propagate
 
 from .scenarios import A_600_M, B_CHIEF, B_DEPUTY, INC_SSO_RAD, chief_state, ei_roe, formation, standby_roe

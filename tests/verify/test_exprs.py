@@ -1,10 +1,11 @@
 """The Z3 interpreter of the expression language agrees with the Python one."""
 import z3
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from visors_logic.spec import expr as E
 from visors_logic.semantics.exprs import interpret, z3_vars
 from visors_logic.semantics.ops import PyOps, Z3Ops
+from visors_logic.spec import expr as E
 
 SYMBOLS = {"a": E.BOOL, "b": E.BOOL, "i": E.INT, "j": E.INT, "x": E.FLOAT,
            "m": E.enum("science", "standby", "safe")}

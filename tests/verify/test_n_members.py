@@ -21,12 +21,13 @@ from pathlib import Path
 
 import pytest
 import yaml
-from spec_helpers import copy_spec_dir
 
 from visors_logic.errors import SpecError
 from visors_logic.spec.load import load_spec
 from visors_logic.verify.formation import FormationModel
 from visors_logic.verify.prove import Options, Prover, select
+
+from spec_helpers import copy_spec_dir
 
 REPO = Path(__file__).resolve().parents[2]
 HUB3 = REPO / "spec" / "hub3"

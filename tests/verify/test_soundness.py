@@ -21,15 +21,16 @@ from pathlib import Path
 
 import pytest
 import z3
-from spec_helpers import spec_with_properties
 
+from visors_logic.semantics.member import MemberEncoding
+from visors_logic.semantics.ops import PyOps
 from visors_logic.spec.load import load_spec
 from visors_logic.verify import engine
-from visors_logic.semantics.member import MemberEncoding
 from visors_logic.verify.observe import Observer
-from visors_logic.semantics.ops import PyOps
 from visors_logic.verify.prove import Options, Prover, select
 from visors_logic.verify.replay import observe, replay
+
+from spec_helpers import spec_with_properties
 
 # (id, kind, expression, depth of the shortest counterexample)
 FALSE = [

@@ -16,12 +16,13 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from spec_helpers import spec_with_properties
 
 from visors_logic.spec.load import load_spec
 from visors_logic.verify.abstraction import Abstraction, RestrictedModel, default_abstraction
 from visors_logic.verify.explicit import Explorer
 from visors_logic.verify.spin import CrossCheck, cross_check, parse_pan, spin_required
+
+from spec_helpers import spec_with_properties
 
 # The mission ids below are test data (the backends name none).
 INPUTS = ("bus:deployed", "ground:bus__cmd_enter_frp", "ground:mode__cmd_mode_escape",
