@@ -64,6 +64,7 @@ from typing import Any
 from ..spec.errors import Collector
 from ..spec.yamlsource import Node
 from .model import DIST, SCHEMA, Param, _bounds, _dist_param
+from .sampling import drawn_number
 
 FLEET_FAULT_KINDS = ("no_correction", "stuck_thrusters")
 RESPONSES = ("none", "exclude", "spec")  # spec: the spec's Agents decide (fleet/logic.py; needs a spec)
@@ -268,15 +269,9 @@ def _check_low(name: str, node: Any, loc: Any, out: Collector) -> None:
 
 
 def _num(x: Any) -> Any:
-    """A drawn value as the scenario file writes it: floats to 7 significant digits (noise_n is
-    ~1e-7 N: a fixed number of decimals would round it to 0), numpy integers as int."""
-    if isinstance(x, bool) or isinstance(x, str) or x is None:
-        return x
-    if isinstance(x, float) or (hasattr(x, "dtype") and x.dtype.kind == "f"):
-        return float(f"{float(x):.7g}")
-    if hasattr(x, "dtype") and x.dtype.kind in "iu":
-        return int(x)
-    return x
+    """A drawn value as the scenario file writes it (sampling.drawn_number): floats to 7
+    significant digits at every magnitude, numpy integers as int."""
+    return drawn_number(x, decimals=None)
 
 
 def scenario(campaign, drawn: dict[str, Any], index: int) -> dict:

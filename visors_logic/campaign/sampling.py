@@ -34,12 +34,18 @@ def values(campaign: Campaign, u: np.ndarray) -> dict[str, Any]:
     return {p.name: p.value(x) for p, x in zip(campaign.params, u)}
 
 
-def _num(x: Any) -> Any:
-    """A drawn value as the scenario file writes it: 6 decimals, or 7 significant digits below
-    1e-3 (navigation.nav_accel_noise is ~1e-6 m/s^1.5: 6 decimals would write 0 or 1e-6)."""
+def drawn_number(x: Any, decimals: int | None = 6) -> Any:
+    """A drawn value as a run's scenario file writes it, for VISORS and fleet runs alike: a float
+    to 7 significant digits below 1e-3 (navigation.nav_accel_noise is ~1e-6 m/s^1.5, a fleet's
+    noise_n ~1e-7 N: a fixed number of decimals would write 0 or 1e-6), at or above 1e-3 to
+    ``decimals`` decimals (VISORS runs: 6) or, with ``decimals=None``, to 7 significant digits
+    there too (fleet runs: their rule since fleet campaigns came, kept so that every existing
+    campaign draws the same runs); a numpy integer as int; anything else (bool, str, int) as is."""
     if isinstance(x, (np.floating, float)):
         x = float(x)
-        return float(f"{x:.7g}") if 0.0 < abs(x) < 1e-3 else float(round(x, 6))
+        if decimals is None or 0.0 < abs(x) < 1e-3:
+            return float(f"{x:.7g}")
+        return float(round(x, decimals))
     if isinstance(x, np.integer):
         return int(x)
     return x
@@ -69,7 +75,7 @@ def scenario(campaign: Campaign, u: np.ndarray, index: int) -> dict:
 
     def get(name: str, const: Any) -> Any:
         """The drawn value of a parameter, or the constant written in the campaign."""
-        return _num(drawn[name]) if name in drawn else const
+        return drawn_number(drawn[name]) if name in drawn else const
 
     sc.pop("outcome", None)
     faults = list(sc.get("faults") or [])
@@ -102,7 +108,7 @@ def scenario(campaign: Campaign, u: np.ndarray, index: int) -> dict:
     duration = float(sc["duration_s"])
     for f in faults:  # a fault that would outlast the run is cut at its end (same behaviour)
         if f.get("duration_s") is not None and f["at_s"] + f["duration_s"] > duration:
-            f["duration_s"] = _num(max(duration - f["at_s"], 1.0))
+            f["duration_s"] = drawn_number(max(duration - f["at_s"], 1.0))
     sc["faults"] = faults
     for group, target in (("navigation", "gnc"), ("link", "link"), ("timers", "timers")):
         g = vary.get(group)
