@@ -318,27 +318,20 @@ def _kalman_update(navs: list, t: float, true_mean_roe: np.ndarray, model: Relat
     x <- x + K (z - x), P <- K R (one product; tests/sim/test_navigation.py checks the filter
     against the textbook Joseph form)."""
     first: Navigation = navs[0]
-    m_sd, r = first._measurement_map(model)  # (the chief re-anchored from the member's own GNSS)
     true = np.asarray(true_mean_roe, float)
     jit = kalman_jit.kernel() if _JIT else None
     if jit is not None:  # the same update compiled (kalman_jit.py), one call per filter
+        m1, r_sd = model.kernel_params, first._r_sd
         for n in navs:
             m0, t0 = n.model, n.t
             step = m0 is not None and t > t0
-            if step:
-                assert m0 is not None
-                dt = t - t0
-                qdt = n._qdt
-                if qdt[0] != dt:
-                    qdt = n._qdt = (dt, n.Q * dt)
-                phi, q, rate, drag = m0.stm1(dt), qdt[1], m0.da_rate_per_s, m0.drag_response1(dt)
-            else:
-                phi, q, rate, drag = _EYE6, _ZERO66, 0.0, _ZERO6
-            n.x, p1, n._bound = jit(phi, n.P, n.x, q, rate, drag, r, m_sd, true, n.rng.standard_normal(6), step)
+            n.x, p1, n._bound = jit(m0.kernel_params if step else m1, m1, n.P, n.x, n.Q,
+                                    t - t0 if step else 0.0, r_sd, true, n.rng.standard_normal(6))
             n.model, n.t, n.t_meas = model, t, t
             n.P = n._bound_of = p1
             n.updates += 1
         return
+    m_sd, r = first._measurement_map(model)  # (the chief re-anchored from the member's own GNSS)
     done: list[tuple] = []  # (P before, its model, epoch, P after, K, bound) per covariance
     for n in navs:
         m0, t0, p0 = n.model, n.t, n.P

@@ -184,6 +184,52 @@ def differential_drag_rate(a_m: float, i_rad: float, ballistic_chief_m2_kg: floa
             - decay_rate(a_m, i_rad, ballistic_chief_m2_kg, e, atmosphere, j2=j2)) / a_m
 
 
+def stm1_entries(tau: float, j2: float, n: float, kap: float, eta: float, P: float, Q: float, S: float,
+                 T: float, argp_rate: float, exi: float, eyi: float) -> tuple:
+    """The 36 entries (row by row) of the secular STM (Koenig et al. 2017, eq. A6) over tau for
+    a chief with J2 factors (n, kappa, eta, P, Q, S, T, perigee rate) and e-vector (e_x, e_y) at
+    its epoch; j2 = 0: the Keplerian drift alone. Scalar arithmetic only: the one definition,
+    run as Python by RelativeOrbitModel.stm1 and compiled by kalman_jit for the filter's update."""
+    if j2 == 0.0:
+        return (1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                -1.5 * n * tau, 1.0, 0.0, 0.0, 0.0, 0.0,
+                0.0, 0.0, 1.0, 0.0, 0.0, 0.0,
+                0.0, 0.0, 0.0, 1.0, 0.0, 0.0,
+                0.0, 0.0, 0.0, 0.0, 1.0, 0.0,
+                0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+    big_f, big_g = 4.0 + 3.0 * eta, 1.0 / eta ** 2
+    rot = argp_rate * tau
+    cos_r, sin_r = math.cos(rot), math.sin(rot)
+    exf = exi * cos_r - eyi * sin_r
+    eyf = exi * sin_r + eyi * cos_r
+    kt = kap * tau
+    return (1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            -(1.5 * n + 3.5 * kap * (1.0 + eta) * P) * tau, 1.0, kt * exi * big_f * big_g * P,
+            kt * eyi * big_f * big_g * P, -kt * big_f * S, 0.0,
+            3.5 * kt * eyf * Q, 0.0, cos_r - 4.0 * kt * exi * eyf * big_g * Q,
+            -sin_r - 4.0 * kt * eyi * eyf * big_g * Q, 5.0 * kt * eyf * S, 0.0,
+            -3.5 * kt * exf * Q, 0.0, sin_r + 4.0 * kt * exi * exf * big_g * Q,
+            cos_r + 4.0 * kt * eyi * exf * big_g * Q, -5.0 * kt * exf * S, 0.0,
+            0.0, 0.0, 0.0, 0.0, 1.0, 0.0,
+            3.5 * kt * S, 0.0, -4.0 * kt * exi * big_g * S, -4.0 * kt * eyi * big_g * S, 2.0 * kt * T, 1.0)
+
+
+def drag1_entries(tau: float, j2: float, n: float, kap: float, eta: float, P: float, Q: float, S: float,
+                  T: float, argp_rate: float, exi: float, eyi: float) -> tuple:
+    """The response of the ROE over tau to a unit constant rate of da (the augmented drag state:
+    RelativeOrbitModel.drag_response), same arguments and the same one definition as
+    stm1_entries."""
+    h = 0.5 * tau * tau
+    if j2 == 0.0:
+        return (tau, -1.5 * n * h, 0.0, 0.0, 0.0, 0.0)
+    rot = argp_rate * tau
+    cos_r, sin_r = math.cos(rot), math.sin(rot)
+    exf = exi * cos_r - eyi * sin_r
+    eyf = exi * sin_r + eyi * cos_r
+    k = 3.5 * kap * h
+    return (tau, -(1.5 * n + 3.5 * kap * (1.0 + eta) * P) * h, k * eyf * Q, -k * exf * Q, 0.0, k * S)
+
+
 @dataclass(frozen=True)
 class RelativeOrbitModel:
     """Secular ROE dynamics about a given mean chief orbit (see module docstring).
@@ -218,31 +264,23 @@ class RelativeOrbitModel:
         return phi
 
     def _stm1(self, tau: float) -> np.ndarray:
-        f = self.factors
-        if not self.j2:
-            phi = np.eye(6)
-            phi[1, 0] = -1.5 * f.n * tau
-            return phi
+        return np.array(stm1_entries(tau, *self._entry_args)).reshape(6, 6)
+
+    @functools.cached_property
+    def _entry_args(self) -> tuple[float, ...]:
+        """The model's arguments of stm1_entries and drag1_entries after tau: (j2, n, kappa,
+        eta, P, Q, S, T, argp_rate, e_x, e_y) (cached: the model is immutable)."""
+        f, c = self.factors, self.chief
+        return (1.0 if self.j2 else 0.0, f.n, f.kappa, f.eta, f.P, f.Q, f.S, f.T, f.argp_rate,
+                float(c.e_x), float(c.e_y))
+
+    @functools.cached_property
+    def kernel_params(self) -> np.ndarray:
+        """What the scalar maps (stm1_entries, drag1_entries, rtn_to_roe_entries) read of this
+        model as one float64 vector, _entry_args then (da_rate, a, u): the navigation filter's
+        compiled update (kalman_jit) takes it as it is (cached)."""
         c = self.chief
-        kap, eta = f.kappa, f.eta
-        big_f, big_g = 4.0 + 3.0 * eta, 1.0 / eta ** 2
-        P, Q, S, T = f.P, f.Q, f.S, f.T
-        rot = f.argp_rate * tau
-        cos_r, sin_r = math.cos(rot), math.sin(rot)
-        exi, eyi = c.e_x, c.e_y
-        exf = exi * cos_r - eyi * sin_r
-        eyf = exi * sin_r + eyi * cos_r
-        kt = kap * tau
-        return np.array([
-            [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [-(1.5 * f.n + 3.5 * kap * (1.0 + eta) * P) * tau, 1.0, kt * exi * big_f * big_g * P,
-             kt * eyi * big_f * big_g * P, -kt * big_f * S, 0.0],
-            [3.5 * kt * eyf * Q, 0.0, cos_r - 4.0 * kt * exi * eyf * big_g * Q,
-             -sin_r - 4.0 * kt * eyi * eyf * big_g * Q, 5.0 * kt * eyf * S, 0.0],
-            [-3.5 * kt * exf * Q, 0.0, sin_r + 4.0 * kt * exi * exf * big_g * Q,
-             cos_r + 4.0 * kt * eyi * exf * big_g * Q, -5.0 * kt * exf * S, 0.0],
-            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
-            [3.5 * kt * S, 0.0, -4.0 * kt * exi * big_g * S, -4.0 * kt * eyi * big_g * S, 2.0 * kt * T, 1.0]])
+        return np.array(self._entry_args + (self.da_rate_per_s, c.a_m, c.u_rad), dtype=float)
 
     def drag_response1(self, dt_s: float) -> np.ndarray:
         """drag_response(dt_s)[0] for one scalar dt_s (scalar math; the last one kept per model,
@@ -251,19 +289,7 @@ class RelativeOrbitModel:
         memo = self.__dict__.get("_memo_drag1")
         if memo is not None and memo[0] == tau:
             return memo[1]
-        f = self.factors
-        h = 0.5 * tau * tau
-        if not self.j2:
-            out = np.array([tau, -1.5 * f.n * h, 0.0, 0.0, 0.0, 0.0])
-        else:
-            c = self.chief
-            rot = f.argp_rate * tau
-            cos_r, sin_r = math.cos(rot), math.sin(rot)
-            exf = c.e_x * cos_r - c.e_y * sin_r
-            eyf = c.e_x * sin_r + c.e_y * cos_r
-            k = 3.5 * f.kappa * h
-            out = np.array([tau, -(1.5 * f.n + 3.5 * f.kappa * (1.0 + f.eta) * f.P) * h, k * eyf * f.Q,
-                            -k * exf * f.Q, 0.0, k * f.S])
+        out = np.array(drag1_entries(tau, *self._entry_args))
         self.__dict__["_memo_drag1"] = (tau, out)
         return out
 
@@ -601,17 +627,21 @@ def rtn_to_roe_matrix(a_m: float, u_rad: float, mu: float = MU_EARTH_M3_S2) -> n
     From the map of the module docstring with p = r/a, w = v/(a n): da = 4 p_R + 2 w_T,
     dlambda = p_T - 2 w_R, dex = 3 c p_R + s w_R + 2 c w_T, dey = 3 s p_R - c w_R + 2 s w_T,
     dix = s p_N + c w_N, diy = -c p_N + s w_N (c, s = cos u, sin u)."""
-    a = float(a_m)
+    return np.array(rtn_to_roe_entries(float(a_m), float(u_rad), mu)).reshape(6, 6)
+
+
+def rtn_to_roe_entries(a: float, u_rad: float, mu: float) -> tuple:
+    """rtn_to_roe_matrix's 36 entries row by row (scalar arithmetic only: also compiled by
+    kalman_jit for the filter's measurement map)."""
     an = a * math.sqrt(mu / a ** 3)
     c, s = math.cos(u_rad), math.sin(u_rad)
     ia, iv = 1.0 / a, 1.0 / an
-    return np.array([
-        [4.0 * ia, 0.0, 0.0, 0.0, 2.0 * iv, 0.0],
-        [0.0, ia, 0.0, -2.0 * iv, 0.0, 0.0],
-        [3.0 * c * ia, 0.0, 0.0, s * iv, 2.0 * c * iv, 0.0],
-        [3.0 * s * ia, 0.0, 0.0, -c * iv, 2.0 * s * iv, 0.0],
-        [0.0, 0.0, s * ia, 0.0, 0.0, c * iv],
-        [0.0, 0.0, -c * ia, 0.0, 0.0, s * iv]])
+    return (4.0 * ia, 0.0, 0.0, 0.0, 2.0 * iv, 0.0,
+            0.0, ia, 0.0, -2.0 * iv, 0.0, 0.0,
+            3.0 * c * ia, 0.0, 0.0, s * iv, 2.0 * c * iv, 0.0,
+            3.0 * s * ia, 0.0, 0.0, -c * iv, 2.0 * s * iv, 0.0,
+            0.0, 0.0, s * ia, 0.0, 0.0, c * iv,
+            0.0, 0.0, -c * ia, 0.0, 0.0, s * iv)
 
 
 def roe_to_rtn(roe: np.ndarray, a_m: np.ndarray | float, u_rad: np.ndarray | float) -> np.ndarray:
