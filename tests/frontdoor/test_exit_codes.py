@@ -4,6 +4,9 @@
 nothing to find, so they never exit 1 (``check --strict`` refuses warnings as bad input, 2).
 An internal error is provoked by making a function deep inside the command raise; it must say
 "this is a bug", where to report it, show no traceback - and show it under ``--debug``.
+Every command that reads an input file or directory refuses a bad value in it with exit 2 and
+the value's file:line:col; the commands are read from the parser, so a new one fails the
+meta-tests until it has its cases.
 """
 from __future__ import annotations
 
@@ -156,10 +159,15 @@ def _a_file(tmp_path):
     return path
 
 
-def test_every_command_has_a_case_for_each_of_its_codes():
+def _subcommands() -> dict:
+    """The CLI's subcommands by name (their argparse parsers), read from the parser itself."""
     from visors_logic.cli import _parser
 
-    commands = set(_parser()._subparsers._group_actions[0].choices)
+    return dict(_parser()._subparsers._group_actions[0].choices)
+
+
+def test_every_command_has_a_case_for_each_of_its_codes():
+    commands = set(_subcommands())
     assert commands == set(CODES)
     for command, codes in CODES.items():
         for code in codes:
@@ -173,6 +181,83 @@ def test_command_exits_with(tmp_path, cli, monkeypatch, command, code):
     r = cli(*argv(tmp_path, cli))
     assert r.code == code, r
     assert text in r.out + r.err, r
+    assert "Traceback" not in r.err and "internal error" not in r.err, r
+
+
+# ---------------------------------------------------------------- bad input, located
+
+
+def _where(path: Path, marker: str) -> str:
+    """``file:line:col`` (1-based, as diagnostics print it) of ``marker``'s one occurrence in ``path``."""
+    text = path.read_text(encoding="utf-8")
+    assert text.count(marker) == 1, (marker, path)
+    i = text.index(marker)
+    return f"{path}:{text.count(chr(10), 0, i) + 1}:{i - text.rfind(chr(10), 0, i)}"
+
+
+def nan_spec(tmp_path):
+    """A copy of the VISORS spec whose first monitor threshold is NaN, and where that value is."""
+    spec = spec_copy(tmp_path, name="nan_spec")
+    edit(spec / "monitors.yaml", "value: 50.0, persistence_s: 60", "value: .nan, persistence_s: 60")
+    return spec, _where(spec / "monitors.yaml", ".nan")
+
+
+def misspelt_trace(tmp_path):
+    """The replayed trace with a status the spec does not have, and where it is."""
+    path = tmp_path / "misspelt_trace.yaml"
+    path.write_text(TRACE.format(spec=VISORS).replace("[isl_connected]", "[isl_conected]"))
+    return path, _where(path, "isl_conected")
+
+
+def nan_fleet(tmp_path):
+    """A fleet scenario expecting a NaN formation error, and where that value is."""
+    path = tmp_path / "nan_fleet.yaml"
+    path.write_text("kind: fleet\nname: f\nduration_s: 40\nspacecraft: 2\n"
+                    "expect: {max_rms_formation_error_m: .nan}\n")
+    return path, _where(path, ".nan")
+
+
+def reversed_campaign(tmp_path):
+    """The tiny campaign with an outage duration drawn from uniform [20, 10], and where that is."""
+    path = tiny_campaign(tmp_path, 5.0)
+    edit(path, "duration_s: {uniform: [10, 20]}", "duration_s: {uniform: [20, 10]}")
+    return path, _where(path, "{uniform: [20, 10]}")
+
+
+# command -> (bad input maker: tmp_path -> (path, "file:line:col" of the bad value), argv builder)
+LOCATED = {
+    "check": (nan_spec, lambda t, bad: ["check", bad]),
+    "decide": (nan_spec, lambda t, bad: ["decide", bad, *DECIDE]),
+    "prove": (nan_spec, lambda t, bad: ["prove", bad, "--only", "l2.complete"]),
+    "fuzz": (nan_spec, lambda t, bad: ["fuzz", bad, "--examples", "1"]),
+    "generate": (nan_spec, lambda t, bad: ["generate", bad, "--out", t / "g", "--backend", "python", "--no-svg"]),
+    "report": (nan_spec, lambda t, bad: ["report", bad, "--only", "l2.complete", "--out", t / "r.html"]),
+    "sim": (misspelt_trace, lambda t, bad: ["sim", bad]),
+    "fleet": (nan_fleet, lambda t, bad: ["fleet", bad]),
+    "campaign": (reversed_campaign, lambda t, bad: ["campaign", bad, "--out", t / "c", "--workers", "1"]),
+    "falsify": (reversed_campaign, lambda t, bad: ["falsify", bad, "--budget", "2", "--out", t / "f",
+                                                   "--workers", "1"]),
+}
+
+
+def test_every_command_has_an_ok_and_a_located_bad_input_case():
+    """Each subcommand of the parser has an exit-0 and an exit-2 case, and each one that reads an
+    input (a positional file or directory argument) a bad input located at file:line:col (schema
+    reads none: its exit 2 is a bad --out)."""
+    for name, parser in _subcommands().items():
+        assert (name, EXIT_OK) in CASES and (name, EXIT_BAD_INPUT) in CASES, name
+        reads_input = any(not action.option_strings for action in parser._actions)
+        assert (name in LOCATED) == reads_input, name
+
+
+@pytest.mark.parametrize("command", sorted(LOCATED))
+def test_bad_input_exits_2_at_its_location(tmp_path, cli, monkeypatch, command):
+    monkeypatch.chdir(tmp_path)
+    make, argv = LOCATED[command]
+    bad, where = make(tmp_path)
+    r = cli(*argv(tmp_path, bad))
+    assert r.code == EXIT_BAD_INPUT, r
+    assert f"{where}: error:" in r.err, (where, r)
     assert "Traceback" not in r.err and "internal error" not in r.err, r
 
 
