@@ -162,10 +162,20 @@ def test_the_compiled_update_is_the_numpy_update(monkeypatch):
     for t in np.arange(60.0, 4 * 3600.0 + 1, 60.0):
         t = float(t)
         if 6000.0 < t < 7500.0:
+            if t % 600.0 == 0.0:  # the time update alone (Navigation.predict), in the gap
+                for n in compiled:
+                    n.estimate(t)
+                with monkeypatch.context() as m:
+                    m.setattr(G, "_JIT", False)
+                    for n in plain:
+                        n.estimate(t)
             continue
         if t == 4800.0:
-            for navs in (compiled, plain):
-                for n in navs:
+            for n in compiled:
+                n.impulse(t - 7.0, np.array([0.0, 1e-3, 2e-4]), 1.0, np.array([1e-4, 1e-4, 1e-4]))
+            with monkeypatch.context() as m:
+                m.setattr(G, "_JIT", False)
+                for n in plain:
                     n.impulse(t - 7.0, np.array([0.0, 1e-3, 2e-4]), 1.0, np.array([1e-4, 1e-4, 1e-4]))
         G.measure(compiled, t, plant.mean_roe(t), plant.model_at(t))
         with monkeypatch.context() as m:

@@ -141,3 +141,40 @@ def _update(m0, m1, p0, x0, q, dt, r_sd, truth, noise):  # pragma: no cover - co
 
 _update.__qualname__ = f"update_{MAPS_HASH}"  # the cache's file name (see the module docstring)
 update = numba.njit(cache=True, nogil=True)(_update)
+
+
+def _predict(m0, p0, x0, q, dt):  # pragma: no cover - compiled
+    # the time update alone (gnc.Navigation._propagate): x <- Phi x + rate d, P <- Phi P Phi^T + Q dt
+    n = 6
+    e = stm1(dt, m0[0], m0[1], m0[2], m0[3], m0[4], m0[5], m0[6], m0[7], m0[8], m0[9], m0[10])
+    phi = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            phi[i, j] = e[6 * i + j]
+    tmp = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += phi[i, k] * p0[k, j]
+            tmp[i, j] = acc
+    pp = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += tmp[i, k] * phi[j, k]
+            pp[i, j] = acc + q[i, j] * dt
+    x = np.empty(n)
+    rate = m0[11]
+    d = drag1(dt, m0[0], m0[1], m0[2], m0[3], m0[4], m0[5], m0[6], m0[7], m0[8], m0[9], m0[10])
+    for i in range(n):
+        acc = 0.0
+        for k in range(n):
+            acc += phi[i, k] * x0[k]
+        x[i] = acc + rate * d[i] if rate != 0.0 else acc
+    return x, pp
+
+
+_predict.__qualname__ = f"predict_{MAPS_HASH}"
+predict = numba.njit(cache=True, nogil=True)(_predict)

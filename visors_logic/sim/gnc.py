@@ -159,6 +159,10 @@ class Navigation:
     def _propagate(self, dt: float) -> None:
         m = self.model
         assert m is not None  # both callers check for a model first
+        jit = kalman_jit.predictor() if _JIT else None
+        if jit is not None:  # the same time update compiled (kalman_jit.py)
+            self.x, self.P = jit(m.kernel_params, self.P, self.x, self.Q, dt)
+            return
         phi = m.stm1(dt)
         x = phi.dot(self.x)  # (2-D dot: a cheaper call than @)
         if m.da_rate_per_s != 0.0:

@@ -26,28 +26,35 @@ import os
 from typing import Any
 
 _KERNEL: Any = None
+_PREDICT: Any = None
 _TRIED = False
 
 
 def kernel() -> Any:
     """The compiled update, or None (numba missing, or VISORS_LOGIC_NO_JIT=1). Imported and
     compiled (or loaded from the cache) on the first call only."""
-    global _KERNEL, _TRIED
+    global _KERNEL, _PREDICT, _TRIED
     if not _TRIED:
         _TRIED = True
         if os.environ.get("VISORS_LOGIC_NO_JIT", "") not in ("", "0"):
             return None
         try:
-            _KERNEL = _compile()
+            _KERNEL, _PREDICT = _compile()
         except ImportError:
-            _KERNEL = None
+            _KERNEL = _PREDICT = None
     return _KERNEL
+
+
+def predictor() -> Any:
+    """The compiled time update alone (gnc.Navigation._propagate), or None as kernel()."""
+    kernel()
+    return _PREDICT
 
 
 def _compile() -> Any:
     import numpy as np
 
-    from ._kalman_kernel import update
+    from ._kalman_kernel import predict, update
 
     # loaded from numba's cache (or compiled, ~2 s) now, not at the first measurement: a
     # campaign's workers forked after warm-up start with it
@@ -55,4 +62,5 @@ def _compile() -> Any:
     m[0] = m[3] = 1.0
     m[12] = 7.0e6
     update(m, m, np.eye(6), np.zeros(6), np.zeros((6, 6)), 1.0, np.ones(6), np.zeros(6), np.zeros(6))
-    return update
+    predict(m, np.eye(6), np.zeros(6), np.zeros((6, 6)), 1.0)
+    return update, predict
