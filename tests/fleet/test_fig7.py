@@ -41,6 +41,45 @@ controller each firing costs about 2 sqrt(a e_max) = 9 mm/s whatever the bias, s
 the firing count, and switched / LF = 0.96, 1.04, 1.10, 1.04, 1.09, 0.86 (mean 1.01; before
 the fix 1.01, 1.06, 1.09, 1.23, 1.12, 0.89) over the seeds: no systematic difference, so no
 test pins the direction (the test bounds it at 15%).
+
+Further hypotheses tried (12 h, seeds 3-8, switched W_i = I against LF; RMS over the whole run;
+measured with patched copies of the loop kept out of the code, since none reproduces the claim):
+
+* Random bias directions: switched 0.624 against LF 0.55 m.
+* A minimum-fuel controller (the abstract: "minimum fuel maneuvers based on free-body
+  dynamics"; edot_max = 0 read as the end point: at rest on the ellipse boundary). On leaving
+  the ellipse a member burns (about impulsively, 1 mN) to the velocity -b T that the bias b of its
+  error (a least-squares parabola fitted over the last coast) turns to rest on the far boundary:
+  a dead-band bounce across the whole ellipse, mean thrust ~ |b| (fuel falls 3 to 37 times). A
+  clean bounce has RMS sqrt(7/15) e_max = 0.68 m (a parabola spends its time near its apex, at the
+  boundary), worse than the minimum-time cycle's 0.45 m. (a) Fit per coast, minimum time to the
+  origin when the fit finds no outward drift: own RMS switched 0.592, 0.570, 0.652, 0.625, 0.614,
+  0.603 against LF 0.594, 0.603, 0.593, 0.576, 0.593, 0.665 m (switched lower in 3 of 6); fuel
+  26.1, 26.9, 28.2, 28.5, 28.1, 22.9 against 8.2, 19.2, 10.3, 13.4, 14.6, 3.1 mm/s. (b) The fit
+  averaged over coasts, a reflection of the outward velocity when it finds no outward drift:
+  switched 0.668, 0.655, 0.657, 0.653, 0.632, 0.681 against LF 0.620, 0.678, 0.634, 0.622, 0.714,
+  0.666 m (switched lower in 2 of 6); fuel 6.1, 3.8, 4.5, 4.6, 3.3, 3.4 against 2.8, 1.7, 3.4,
+  2.6, 2.8, 3.2 mm/s (LF lower in 6 of 6). Same mechanism: the LF reference is quiet, while each
+  bounce of another member changes a W_i = I centre's velocity by 1/8 of its ~0.6 mm/s, which
+  breaks the others' parabolas (more firings, more fuel, no lower RMS).
+* Other readings of "RMS position error", on the minimum-time runs of the table. All pairs'
+  shape error |(x_j - x_i) - (r_j - r_i)|: identically sqrt(2N/(N-1)) times the centroid reading
+  (sum over pairs of |d_i - d_j|^2 = N sum_i |d_i - mean d|^2), so switched 0.78-0.83 against LF
+  0.49-0.64 m. Navigation error of the relative positions a member uses (all remotes; LF: the
+  leader, sensed at every epoch): switched 7.0-8.1 against LF 3.0-3.6 mm. Error of the local
+  centre estimate: switched 3.5, 2.7, 3.3, 3.5, 2.9, 3.0 against LF 3.4, 2.8, 3.3, 3.1, 3.2,
+  3.4 mm (lower in 3 of 6: no direction).
+* A leader that holds its own inertial slot (the same controller against its full 20-25 uN
+  bias; "traditional" leader-follower) instead of never maneuvering: switched wins the own
+  reading by far (LF 1.31-1.40 m: the followers chase each leader maneuver) and the fuel (LF
+  1170-1219 against 65-97 mm/s), but not the centroid one (LF 0.514, 0.508, 0.479, 0.507, 0.494,
+  0.507 against 0.518, 0.526, 0.547, 0.497, 0.545, 0.542 m). Not adopted: the paper defines its
+  leader-follower by Q_1 -> infinity (Section III.A, the leader never maneuvers) and lets "the
+  formation ... drift in the inertial frame" (Section III); nothing in Section III.C says the
+  2D study's leader keeps station.
+
+So the claim stays a strict xfail: no reading or controller the text supports makes switched
+beat LF in RMS position error robustly over the seeds in this model.
 """
 from __future__ import annotations
 
