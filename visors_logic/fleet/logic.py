@@ -22,6 +22,11 @@ What the Agents are fed, all by the spec's declared meanings (no mission id here
   then says what its external evidence says. The persistence is the correction monitor's
   (held ``persistence_s`` before it flags), so the spec's monitor has persistence 0 (principle
   1: the evidence is filtered once, where it is made).
+* **The member's centre cost** (Eq. 13, unweighted, positions; :class:`.monitor.CorrectionMonitor`
+  ``cost``): into the channel the spec declares with ``meaning: formation_cost`` if it has one
+  (spec/aff5: ``formation_cost_m2``, read by the monitor of ``formation_intact``, [AFF]
+  Section III.C: "such a fault is detectable by evaluating the center state cost in Eq. 13"),
+  the same value in every pair's database (it is the member's own measurement).
 * **Every other channel at its declared nominal value**: the fleet models no bus, subsystem or
   link fault (the telemetry database starts at nominal and the fleet writes nothing else).
 * **Role messages** (handovers, shutdown notices): sent at one tick and delivered at the next
@@ -112,6 +117,8 @@ class FleetLogic:
         self._maneuvering_modes = frozenset(spec.facts.maneuvering_modes)
         self.may_correct = np.ones(n, dtype=bool)
         self._state = [None] * n
+        # the channel of the member's centre cost ("": the spec declares none, nothing is written)
+        self.cost_channel = spec.facts.channel.get("formation_cost", "")
         self.ticks = 0
         self.t = t0
 
@@ -156,12 +163,13 @@ class FleetLogic:
             t += self.period
 
     # ------------------------------------------------------------------ the loop
-    def tick(self, t: float, ok: np.ndarray) -> None:
+    def tick(self, t: float, ok: np.ndarray, cost: np.ndarray | None = None) -> None:
         """One FD period of every member at time ``t``; ``ok[i, j]``: i's correction monitor
-        finds j's maneuver execution working."""
-        self._tick(t, ok)
+        finds j's maneuver execution working; ``cost[i]``: i's centre cost (Eq. 13, m^2)."""
+        self._tick(t, ok, cost=cost)
 
-    def _tick(self, t: float, ok: np.ndarray | None, ground=None, bus_event: str | None = None) -> None:
+    def _tick(self, t: float, ok: np.ndarray | None, ground=None, bus_event: str | None = None,
+              cost: np.ndarray | None = None) -> None:
         n = self.n
         inbox: list[list[Message]] = [[] for _ in range(n)]
         for s, m in self.inflight:
@@ -182,7 +190,9 @@ class FleetLogic:
                     inbox[i].append(m)
         sent: list[tuple[int, Message]] = []
         for i, agent in enumerate(self.agents):
-            out = agent.tick(t, None, inbox[i], ground=(ground[i],) if ground else (), bus_event=bus_event)
+            telemetry = ({self.cost_channel: float(cost[i])} if cost is not None and self.cost_channel
+                         else None)
+            out = agent.tick(t, telemetry, inbox[i], ground=(ground[i],) if ground else (), bus_event=bus_event)
             sent += [(i, m) for m in out.messages]
             rec = self.records[i]
             d = out.decision

@@ -35,6 +35,10 @@ Faults (item 5 of issue 12): ``no_correction`` (the member stops
 maneuvering and broadcasts no maneuver, still transmitting its AFF signal) and
 ``stuck_thrusters`` (it still plans and broadcasts maneuvers that do not happen).
 
+With ``spec``, each member's Agent also gets its centre cost (Eq. 13, the ``costs`` below) in the
+channel the spec declares with ``meaning: formation_cost`` (spec/aff5: the formation-cost safe
+mode of [AFF] Section III.C; :mod:`.logic`).
+
 Response (``response``; issue 12 item 5, the half after detection): ``none`` (the default; the
 monitor only reports), ``spec`` (with ``spec``: the same exclusion, made when the status the
 spec's roles.yaml ``exclusion`` names is lost in observer i's Agent's diagnosis of j; see
@@ -361,6 +365,7 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
         logic = FleetLogic(cfg.spec, n)
         logic.bring_up(0.0)
         ok_before = np.ones((n, n), dtype=bool)
+        cost_before = np.zeros(n)
     elif cfg.response == "spec":
         raise ValueError("response: spec needs a spec (FleetConfig.spec)")
     by_spec = cfg.response == "spec"
@@ -381,14 +386,16 @@ def _run(cfg: FleetConfig, progress=None) -> FleetResult:
             # (.logic). An FD time inside the tick reads the verdicts that held during it.
             tl = time.perf_counter()
             ok_now = ~(mon.div_alarm | mon.nis_alarm)
+            cost_now = mon.cost.copy()
             while fd_next * fd_period <= t + 1e-9:
                 t_fd = fd_next * fd_period
-                logic.tick(t_fd, ok_now if t_fd > t - 1e-9 else ok_before)
+                at_end = t_fd > t - 1e-9
+                logic.tick(t_fd, ok_now if at_end else ok_before, cost_now if at_end else cost_before)
                 fd_next += 1
                 if by_spec and _exclude(logic.lost, t_fd, excluded_at, base_mask, others):
                     mask, use = _used(excluded_at, base_mask, others)
                     ctrl.authority = own_authority(cfg.weighting, q_of, mask.sum(axis=1), n_remote)
-            ok_before = ok_now
+            ok_before, cost_before = ok_now, cost_now
             logic_wall += time.perf_counter() - tl
         if k == total_ticks:
             break

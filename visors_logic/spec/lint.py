@@ -180,7 +180,7 @@ _WHY = {
 }
 #: The type (and for statuses the polarity) a meaning needs.
 _CHANNEL_TYPES = {"since_remote": E_FLOAT, "remote_shutdown": E_BOOL, "remote_planning": E_BOOL,
-                  "remote_execution": E_BOOL}
+                  "remote_execution": E_BOOL, "formation_cost": E_FLOAT}
 
 
 def backend_errors(spec: ir.Spec) -> list[Diagnostic]:

@@ -24,7 +24,8 @@ subsystem ([FM]/[CONOPS] give the VISORS names; another mission names them its o
 * :data:`STATUS_MEANINGS` on statuses (monitors.yaml): the FSW app status the assert handler
   reads, and the local statuses a member shares in its state of health;
 * :data:`CHANNEL_MEANINGS` on channels (monitors.yaml): the channels the telemetry database
-  fills from the link;
+  fills from the link, and ``formation_cost`` (the member's centre cost, [AFF] Eq. 13, which
+  the fleet simulation writes);
 * :data:`SUBSYSTEM_MEANINGS` on subsystems (monitors.yaml ``subsystems``): which subsystem is
   the inter-satellite link;
 * :data:`VARIABLE_MEANINGS` on mode variables (modes.yaml ``variables``): which variable holds
@@ -77,8 +78,11 @@ TRIGGER_MEANINGS = FIRING_MODE_RESPONSES + GNC_EVENTS
 #: statuses a member sends in its state of health ([FM] Figure 10, principle 1).
 STATUS_MEANINGS = ("app", "planning", "execution")
 #: Channel meanings: what the telemetry database writes from the link ([FM] Table 3 "time since
-#: last remote message"; the remote's shutdown notice; the remote's shared planning/execution).
-CHANNEL_MEANINGS = ("since_remote", "remote_shutdown", "remote_planning", "remote_execution")
+#: last remote message"; the remote's shutdown notice; the remote's shared planning/execution),
+#: and ``formation_cost``: the member's virtual-centre cost of [AFF] Eq. 13 (m^2), written by the
+#: fleet simulation (visors_logic/fleet/logic.py; [AFF] Section III.C: "detectable by
+#: evaluating the center state cost in Eq. 13").
+CHANNEL_MEANINGS = ("since_remote", "remote_shutdown", "remote_planning", "remote_execution", "formation_cost")
 #: Subsystem meanings: ``link`` is the inter-satellite link (no state of health goes out while
 #: it is off).
 SUBSYSTEM_MEANINGS = ("link",)
