@@ -10,10 +10,13 @@
 # DECISION ([FM] "This multi-agent fault handling strategy can be applied to PFF missions with
 # arbitrary numbers of spacecraft"; [AFF] Section III: the members are identical, each runs the
 # same estimator and controller): the member's own logic (FD, FR, modes, bus) is spec/visors's,
-# taken as it is (`extends`), as in spec/hub3. What is the fleet's own is here: the members, the
-# role protocol for N (roles.yaml), the regimes' role combinations, the assumptions, what the
-# properties count, and the exclusion of a remote from the virtual centre (roles.yaml
-# `exclusion`), the response [AFF] Section III.C implies for a member that stops correcting.
+# the bus and modes taken as they are (`extends`), as in spec/hub3. What is the fleet's own is
+# here: the members, the role protocol for N (roles.yaml), the regimes' role combinations, the
+# assumptions, what the properties count, the exclusion of a remote from the virtual centre
+# (roles.yaml `exclusion`), the response [AFF] Section III.C implies for a member that stops
+# correcting, and [AFF] Section III.C's formation-cost safe mode: monitors.yaml and
+# fault_response.yaml are spec/aff5's (spec/visors's plus the centre-cost channel, its monitor
+# with the threshold for N = 16, and the L2 row that sets a failed formation to Safe).
 kind: mission
 name: aff16
 title: "AFF formation of sixteen (VISORS fault management in the seed-002 fleet, N = 16)"
@@ -45,7 +48,8 @@ spacecraft:
   - {id: m16, title: "Member 16"}
 extends:
   spec: ../visors
-  files: [bus, modes, monitors, fault_response]
+  # monitors and fault_response are this spec's own (the formation-cost safe mode, [AFF] III.C)
+  files: [bus, modes]
 fd_period_s: 1.0            # [FM] Fault Detection Implementation: "nominal rate of 1Hz"
 references:
   - {id: AFF, title: "Precision Formation Keeping at L2 Using the Autonomous Formation Flying Sensor"}

@@ -165,7 +165,7 @@ monitors:
       # set to a safe mode". ASSUMPTION (the paper gives no number): the threshold is
       # 2 N e_max^2 = 10 m^2 for N = 5 and the 1 m ellipse of [AFF] Section III.C: a healthy
       # member keeps |e| <= e_max, so a healthy cost is at most N e_max^2 = 5 m^2 (3.2-3.9 m^2
-      # measured over 12 h, tests/fleet/test_spec_logic.py), and the fleet's built-in
+      # measured over 12 h, tests/fleet/test_formation_cost.py), and the fleet's built-in
       # formation-break mark is 4 N e_max^2 = 20 m^2 (visors_logic/fleet/monitor.py). Held
       # 60 s so that one estimate does not decide.
       - {channel: formation_cost_m2, compare: ">", value: 10.0, persistence_s: 60, cite: "[AFF] Section III.C (center state cost, Eq. 13)"}

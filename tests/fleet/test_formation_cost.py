@@ -115,9 +115,22 @@ def test_a_clean_fleet_never_trips_the_formation_cost_monitor(spec):
     assert res.logic is not None and res.logic["diagnosis_changes"] == 0
 
 
-def test_aff5_member_files_are_spec_visors_plus_the_formation_cost_monitor(spec):
-    """spec/aff5's monitors and fault response are its own copies (extends takes whole files):
-    everything but the formation-cost channel, status, monitor and L2 column/row is spec/visors's."""
+@pytest.mark.parametrize("name", ["aff5", "aff16"])
+def test_the_threshold_lies_between_a_healthy_cost_and_a_broken_formation(name):
+    # healthy: every member within its ellipse, cost <= N e_max^2; the fleet's break mark is
+    # 4 N e_max^2 (visors_logic/fleet/monitor.py); e_max = 1 m ([AFF] Section III.C)
+    spec = load_spec(REPO / "spec" / name)
+    n, e_max = len(spec.spacecraft), 1.0
+    threshold, persistence = _cost_monitor(spec)
+    assert n * e_max**2 < threshold < 4 * n * e_max**2 and persistence > 0
+
+
+@pytest.mark.parametrize("name", ["aff5", "aff16"])
+def test_the_fleet_specs_member_files_are_spec_visors_plus_the_formation_cost_monitor(name):
+    """spec/aff5's and aff16's monitors and fault response are their own copies (extends takes
+    whole files): all but the formation-cost channel, status, monitor and L2 column/row is
+    spec/visors's."""
+    spec = load_spec(REPO / "spec" / name)
     base = load_spec(VISORS)
     channel = spec.facts.channel["formation_cost"]
     assert _bare([c for c in spec.channels if c.id != channel]) == _bare(list(base.channels))
