@@ -26,13 +26,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from visors_logic.errors import Location
+from visors_logic.errors import Location, ScenarioError
 from visors_logic.fleet import scenario as fs
 from visors_logic.fleet.sim import FleetResult, run
 from visors_logic.spec.load import load_spec
 
 REPO = Path(__file__).resolve().parents[2]
 SCENARIO = REPO / "scenarios" / "aff" / "fault_two_no_correction_spec.yaml"
+SAFE_SCENARIO = REPO / "scenarios" / "aff" / "fault_two_no_correction_safe_mode.yaml"
 AFF5, VISORS = REPO / "spec" / "aff5", REPO / "spec" / "visors"
 STATUS = "formation_intact"
 
@@ -81,9 +82,11 @@ def spec():
 
 @pytest.mark.slow
 def test_two_non_correcting_members_set_every_member_to_safe_before_the_formation_breaks(spec):
-    sc = fs.load(SCENARIO)
+    sc = fs.load(SAFE_SCENARIO)
     # no exclusion response: the formation of [AFF] III.C breaks (members 1 and 3 stop at 600 s)
-    res = run(replace(sc.config, response="none", duration_s=4.5 * 3600))
+    assert sc.config.response == "none" and len(sc.config.faults) == 2
+    res = run(sc.config)
+    assert all(ok for _name, ok, _detail in fs.evaluate(sc, res))  # the scenario's own expectations
     threshold, persistence = _cost_monitor(spec)
     safe = spec.facts.mode["safe"]
     assert not spec.mode[safe].maneuvers
@@ -149,3 +152,12 @@ def test_the_fleet_specs_member_files_are_spec_visors_plus_the_formation_cost_mo
     (row,) = extra  # [AFF] III.C: a failed formation goes to Safe, no role change
     assert row.pattern[-1] == "0" and set(row.pattern[3:-1]) == {"-"}
     assert (row.if_active, row.if_passive, row.mode) == ("no_switch", "no_switch", "switch_to_safe")
+
+
+def test_safe_mode_before_break_needs_a_spec(tmp_path):
+    p = tmp_path / "s.yaml"
+    p.write_text("kind: fleet\nname: t\nduration_s: 100\nspacecraft: 3\nexpect:\n  safe_mode_before_break: true\n")
+    with pytest.raises(ScenarioError) as exc:
+        fs.load(p)
+    (d,) = exc.value.diagnostics
+    assert "needs a spec" in d.message and d.location.line == 6

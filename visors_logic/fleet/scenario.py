@@ -34,7 +34,7 @@ Keys (all but ``kind``, ``name``, ``duration_s``, ``spacecraft`` optional)::
     spec: ../../spec/aff5                  # every member hosts this spec's Agent (path from this file)
     expect: {max_rms_formation_error_m: 1.0, max_mean_fuel_m_s: 0.05, max_centre_spread_m: 0.5,
              faults_detected_within_s: 3600, no_false_alarms: true, formation_breaks: false,
-             no_false_exclusions: true, max_rms_healthy_error_m: 1.0}
+             no_false_exclusions: true, max_rms_healthy_error_m: 1.0, safe_mode_before_break: true}
 
 ``response: exclude`` (see :mod:`.sim`) makes ``formation_breaks`` read the centre cost over
 the members each observer still uses; ``no_false_exclusions`` (no healthy observer excluded a
@@ -49,6 +49,7 @@ their own centralised centre.
 from __future__ import annotations
 
 import difflib
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -115,7 +116,7 @@ SCHEMA: dict[str, Any] = {
             "max_rms_formation_error_m": _pos, "max_mean_fuel_m_s": _pos, "max_centre_spread_m": _pos,
             "faults_detected_within_s": _pos, "no_false_alarms": {"type": "boolean"},
             "formation_breaks": {"type": "boolean"}, "no_false_exclusions": {"type": "boolean"},
-            "max_rms_healthy_error_m": _pos}},
+            "max_rms_healthy_error_m": _pos, "safe_mode_before_break": {"type": "boolean"}}},
     },
 }
 
@@ -254,6 +255,10 @@ def load(path: str | Path) -> FleetScenario:
     if "no_false_exclusions" in exp_ and response == "none":
         out.append(Diagnostic(exp_.at("no_false_exclusions"), "no_false_exclusions needs a response that excludes",
                               "add 'response: exclude', or remove the expectation"))
+    if "safe_mode_before_break" in exp_ and "spec" not in data:
+        out.append(Diagnostic(exp_.at("safe_mode_before_break"), "safe_mode_before_break needs a spec whose "
+                              "Agents choose the mode", "add 'spec: <directory>' (e.g. ../../spec/aff5), "
+                              "or remove the expectation"))
     if out:
         raise ScenarioError(out)
     bias = data.get("bias_n", [20e-6, 25e-6])
@@ -351,9 +356,30 @@ def evaluate(sc: FleetScenario, result: FleetResult) -> list[tuple[str, bool, st
         checks.append(("max_rms_healthy_error_m", v <= exp["max_rms_healthy_error_m"],
                        f"RMS error of the healthy members from their centre {v:.3f} m "
                        f"(limit {exp['max_rms_healthy_error_m']} m)"))
+    if "safe_mode_before_break" in exp:
+        checks.append(_safe_before_break(sc, result, s["formation_break_s"], bool(exp["safe_mode_before_break"])))
     if "formation_breaks" in exp:
         broke = s["formation_break_s"] == s["formation_break_s"]
         checks.append(("formation_breaks", broke == exp["formation_breaks"],
                        f"centre cost (Eq. 13) above its threshold at {s['formation_break_s']:.0f} s" if broke
                        else "the centre cost (Eq. 13) stayed below its threshold"))
     return checks
+
+
+def _safe_before_break(sc: FleetScenario, result: FleetResult, brk: float, want: bool) -> tuple[str, bool, str]:
+    """``safe_mode_before_break``: every member's Agent entered the spec's Safe mode (``meaning:
+    safe``) before the formation broke (or the formation never broke), [AFF] Section III.C: "once
+    the cost rises above a certain threshold, the formation can be set to a safe mode"."""
+    spec = sc.config.spec
+    safe = spec.facts.mode.get("safe", "") if spec is not None else ""
+    members = (result.logic or {}).get("members", [])
+    entries = [min((x["t"] for x in m["states"] if x["mode"] == safe), default=math.nan) for m in members]
+    all_safe = bool(entries) and not any(math.isnan(t) for t in entries)
+    ok = all_safe and (math.isnan(brk) or max(entries) < brk)
+    if all_safe:
+        detail = (f"every member in {safe} at {min(entries):.0f}-{max(entries):.0f} s, "
+                  + (f"the formation broke at {brk:.0f} s" if not math.isnan(brk) else "the formation never broke"))
+    else:
+        n_safe = sum(not math.isnan(t) for t in entries)
+        detail = f"{n_safe} of {len(members)} member(s) entered {safe or 'a safe mode'}"
+    return "safe_mode_before_break", ok == want, detail
