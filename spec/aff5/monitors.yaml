@@ -164,10 +164,11 @@ monitors:
       # [AFF] Section III.C: "once the cost rises above a certain threshold, the formation can be
       # set to a safe mode". ASSUMPTION (the paper gives no number): the threshold is
       # 2 N e_max^2 = 10 m^2 for N = 5 and the 1 m ellipse of [AFF] Section III.C: a healthy
-      # member keeps |e| <= e_max, so a healthy cost is at most N e_max^2 = 5 m^2 (3.2-3.9 m^2
-      # measured over 12 h, tests/fleet/test_formation_cost.py), and the fleet's built-in
-      # formation-break mark is 4 N e_max^2 = 20 m^2 (visors_logic/fleet/monitor.py). Held
-      # 60 s so that one estimate does not decide.
+      # member keeps |e| <= e_max, so a healthy cost is at most N e_max^2 = 5 m^2 (3.0-3.9 m^2
+      # measured over 12 h, seeds 11-16), and the fleet's built-in formation-break mark is
+      # 4 N e_max^2 = 20 m^2 (visors_logic/fleet/monitor.py); two non-correcting members (seeds
+      # 11-16) put every member in Safe 31-47 min before that mark. Held 60 s so that one
+      # estimate does not decide (tests/fleet/test_formation_cost.py).
       - {channel: formation_cost_m2, compare: ">", value: 10.0, persistence_s: 60, cite: "[AFF] Section III.C (center state cost, Eq. 13)"}
   - status: collision_risk
     combine: or
