@@ -65,3 +65,29 @@ def test_event_stepping_equals_1hz_on_the_truth_plant(spec):
 def test_event_stepping_equals_1hz_over_a_random_link(spec, name, link):
     ticks_1hz, ticks = _compare(spec, name, "roe", link)
     assert ticks < ticks_1hz / 10
+
+
+def test_the_compiled_skip_is_flown_in_the_comparison(spec, monkeypatch):
+    # non-vacuity of the comparisons above for the compiled measurement-only slots
+    # (kalman_jit.flyer, events.EventStepper._fly_batch): on this scenario they fly most of the
+    # filter updates, leave slots pending to the Python duties (GNC-046's regrown test), and
+    # fly the Transfer's orbit_reached check slots -- and the run still equals the 1 Hz one
+    pytest.importorskip("numba")
+    import os
+
+    from visors_logic.sim import kalman_jit
+    if os.environ.get("VISORS_LOGIC_NO_JIT", "") not in ("", "0"):
+        pytest.skip("VISORS_LOGIC_NO_JIT is set")
+    fly = kalman_jit.flyer()
+    seen = {"slots": 0, "pending": 0, "checking": 0}
+
+    def counted(*args):
+        k, pending, s = fly(*args)
+        seen["slots"] += k
+        seen["pending"] += int(pending)
+        seen["checking"] += int(args[18].any()) * k  # (chk: the Transfer checks)
+        return k, pending, s
+
+    monkeypatch.setattr(kalman_jit, "_FLY", counted)
+    _compare(spec, "conops2_xlink_fault", "roe")
+    assert seen["slots"] > 100 and seen["pending"] > 0 and seen["checking"] > 0, seen

@@ -14,9 +14,10 @@ import numba
 import numpy as np
 
 from .constants import MU_EARTH_M3_S2
-from .roe import drag1_entries, rtn_to_roe_entries, stm1_entries
+from .gnc import transfer_error
+from .roe import chief_at1_entries, drag1_entries, propagate1_entries, rtn_to_roe_entries, stm1_entries
 
-_MAPS = (stm1_entries, drag1_entries, rtn_to_roe_entries)
+_MAPS = (stm1_entries, drag1_entries, rtn_to_roe_entries, propagate1_entries, chief_at1_entries, transfer_error)
 MAPS_HASH = hashlib.sha256("".join(inspect.getsource(f) for f in _MAPS).encode()).hexdigest()[:12]
 
 stm1 = numba.njit(cache=True, nogil=True)(stm1_entries)
@@ -178,3 +179,126 @@ def _predict(m0, p0, x0, q, dt):  # pragma: no cover - compiled
 
 _predict.__qualname__ = f"predict_{MAPS_HASH}"
 predict = numba.njit(cache=True, nogil=True)(_predict)
+
+
+propagate1 = numba.njit(cache=True, nogil=True)(propagate1_entries)
+chief_at1 = numba.njit(cache=True, nogil=True)(chief_at1_entries)
+transfer_err = numba.njit(cache=True, nogil=True)(transfer_error)
+
+
+def _fly(pp, seg_x0, sc, m0, tf, tm, p, x, q, r_sd, limits, bnd, noise, avail, used, out_s, out_p, out_upd,
+         chk, targets, tol):  # pragma: no cover - compiled
+    # events.EventStepper._fly_slots' measurement-only slots, compiled: from slot s on, every
+    # slot at which a filter's measurement is due (s - t_meas >= period; every member receives,
+    # none degraded), before ``bound`` (the first GNC-046 evaluation due by the clock) and up to
+    # t_end: the truth and the epoch's model from the plant's segment (pp = its _entry_args,
+    # da rate, _chief_args; seg_t0, seg_x0), each due filter's update (as _update, drawing its
+    # noise from noise[f] in order, used[f] of avail[f] counting: the filter's own generator's
+    # next draws, drawn by the caller), then the regrown test of GNC-046
+    # (CollisionRiskService.regrown through Navigation.sigma_exceeds' Frobenius bound): a slot
+    # where the bound does not clear ``limits`` is measured and handed back ("pending") for the
+    # Python duties of the slot. Filters' m0 (model params), tf, tm, p, x, bnd are updated in
+    # place; out_s, out_p, out_upd: per committed slot, its time, each filter's P, whether it
+    # was updated. chk: the members checking orbit_reached of a Transfer (every 60 s; targets,
+    # tol, a_m, along: gnc.transfer_error's): a check slot is flown only where the checking
+    # filters are measured (no predict), and one whose check may succeed is left pending.
+    # Returns (slots committed, pending, next slot).
+    # sc: the scalars (segment epoch, first slot, t_end, bound, next_nav, slot length,
+    # measurement period, sigma's scale a, transfer_error's a_m and along-track factor); every
+    # argument an array, so the call's dispatch is cheap (a tuple of generators costs ~30 us)
+    seg_t0, s, t_end, bound, next_nav, slot, period, sig_a, a_m, along = (
+        sc[0], sc[1], sc[2], sc[3], sc[4], sc[5], sc[6], sc[7], sc[8], sc[9])
+    nf = p.shape[0]
+    kmax = out_s.shape[0]
+    k = 0
+    m1 = np.empty(14)
+    for f in range(nf):
+        if np.isnan(bnd[f]):  # the squared Frobenius norm of P's RN block, as _update's
+            b = 0.0
+            for i in range(6):
+                if i == 1:
+                    continue
+                for j in range(6):
+                    if j != 1:
+                        b += p[f, i, j] * p[f, i, j]
+            bnd[f] = b
+    while k < kmax:
+        soonest = np.inf
+        for f in range(nf):
+            d = tm[f] + period
+            if d < soonest:
+                soonest = d
+        checks = False
+        for f in range(nf):
+            checks = checks or chk[f]
+        if checks:
+            c60 = 60.0 * np.ceil((s - 1e-9) / 60.0)
+            if c60 < soonest:
+                soonest = c60
+        at = s
+        if soonest > s:
+            at = next_nav + slot * np.ceil((soonest - next_nav) / slot - 1e-12)
+        if at > t_end or at >= bound:
+            return k, False, s  # (s: no duty before ``at``; the caller's loop goes on from s)
+        check_slot = checks and at % 60.0 == 0.0
+        if check_slot:
+            for f in range(nf):
+                if chk[f] and not at - tm[f] >= period:
+                    return k, False, s  # a check that predicts its filter: the caller's
+        for f in range(nf):
+            if at - tm[f] >= period and used[f] >= avail[f]:
+                return k, False, s  # (no draws left: the caller's)
+        s = at
+        tau = s - seg_t0
+        ch = chief_at1(tau, pp[12], pp[13], pp[14], pp[15], pp[16], pp[17], pp[18], pp[19], pp[20],
+                       pp[21], pp[22], pp[23])
+        tr = propagate1(tau, seg_x0[0], seg_x0[1], seg_x0[2], seg_x0[3], seg_x0[4], seg_x0[5], pp[11],
+                        pp[0], pp[1], pp[2], pp[3], pp[4], pp[5], pp[6], pp[7], pp[8], pp[9], pp[10])
+        truth = np.empty(6)
+        for i in range(6):
+            truth[i] = tr[i]
+        for i in range(9):
+            m1[i] = pp[i]
+        m1[9] = ch[1]
+        m1[10] = ch[2]
+        m1[11] = pp[11]
+        m1[12] = ch[0]
+        m1[13] = ch[5]
+        pending = False
+        for f in range(nf):
+            if s - tm[f] >= period:
+                step = s > tf[f]
+                x1, p1, b = _update_jit(m0[f] if step else m1, m1, p[f], x[f], q[f], s - tf[f] if step else 0.0,
+                                        r_sd, truth, noise[f, used[f]])
+                used[f] += 1
+                for i in range(6):
+                    x[f, i] = x1[i]
+                    for j in range(6):
+                        p[f, i, j] = p1[i, j]
+                bnd[f] = b
+                tf[f] = s
+                tm[f] = s
+                for i in range(14):
+                    m0[f, i] = m1[i]
+                out_upd[f, k] = True
+            else:
+                out_upd[f, k] = False
+            for i in range(6):
+                for j in range(6):
+                    out_p[f, k, i, j] = p[f, i, j]
+            upper = np.sqrt(2.0 * np.sqrt(max(bnd[f], 0.0))) * sig_a
+            if not upper * (1.0 + 1e-9) <= limits[f]:
+                pending = True
+            if check_slot and chk[f] and transfer_err(x[f], targets[f], a_m, along) <= tol[f]:
+                pending = True
+        out_s[k] = s
+        k += 1
+        if pending:
+            return k, True, s
+        s += slot
+    return k, False, s
+
+
+_update_jit = update
+_fly.__qualname__ = f"fly_{MAPS_HASH}"
+fly = numba.njit(cache=True, nogil=True)(_fly)

@@ -40,8 +40,11 @@ import math
 from dataclasses import fields, replace
 from typing import Any
 
+import numpy as np
+
 from ..runtime.messages import StateOfHealth
 from . import gnc as G
+from . import kalman_jit
 
 NAV_SLOT_S = 10.0
 
@@ -348,7 +351,22 @@ class EventStepper:
         risks = [ms.risk for ms in flying]
         # (faults, receptions and the link stay as they are through a skip)
         measuring = [(ms, ms.nav, receives[ms.id]) for ms in members if "nav_diverged" not in ms.faults]
+        fly = self._batch(receives, checking)
         while s <= t_end:
+            if fly is not None and revisit == math.inf:
+                # the measurement-only slots compiled (_fly_batch); a slot left pending is measured
+                # and its GNC-046 and GNC duties are done here
+                s, pending = self._fly_batch(fly, s, t_end, next_nav, changes)
+                if pending:
+                    outcome, moved = self._slot(s, {ms.id: float(s) for ms in members}, checking, changes,
+                                                measured=True)
+                    revisit = s + NAV_SLOT_S if moved else math.inf
+                    if outcome:
+                        return int(s), outcome, changes
+                    s += NAV_SLOT_S
+                    continue
+                if s > t_end:
+                    break
             soonest = revisit
             for ms, nav, rx in measuring:
                 due_at = nav.t_meas + nav.meas_period_s
@@ -373,20 +391,140 @@ class EventStepper:
             s += NAV_SLOT_S
         return t_end, "done", changes
 
-    def _slot(self, s: float, last_rx: dict, checking: list, changes: list) -> tuple[str, bool]:
+    def _batch(self, receives: dict, checking: list):
+        """(the members in record order, their Transfer checks), if a skip's measurement-only
+        slots may be flown by the compiled batch (kalman_jit.flyer; _fly_batch): the compiled
+        filter, the ROE plant on a chief that does not decay, every member receiving, none with
+        a diverged navigation, all filters built-in ones of one configuration; else None. The
+        checks: (whether checking, target ROE, tolerance) per member, as _gnc_events' (the
+        members in ``checking`` have no plan)."""
+        from .plant import RoePlant
+        sim = self.sim
+        if not G._JIT or kalman_jit.flyer() is None or type(sim.plant) is not RoePlant:
+            return None
+        if sim.plant.model.chief_a_rate_m_s:
+            return None
+        order = [sim.members[m] for m in sim.ids]
+        first = order[0].nav
+        for ms in order:
+            n = ms.nav
+            if (type(n) is not G.Navigation or not receives[ms.id] or "nav_diverged" in ms.faults
+                    or (n.c is not first.c and n.c != first.c) or n.a != first.a or n.model is None):
+                return None
+        chk = np.array([ms in checking for ms in order], dtype=np.bool_)
+        targets = np.zeros((len(order), 6))
+        tol = np.zeros(len(order))
+        for f, ms in enumerate(order):
+            if chk[f]:
+                target = sim.target_meaning(ms.agent.state)
+                targets[f] = sim.targets[target]
+                tol[f] = ms.guidance.tolerance(target)
+        return order, (chk, targets, tol, float(sim.a), G.ALONG_TRACK_TOLERANCE_FACTOR)
+
+    def _fly_batch(self, batch: tuple, s: float, t_end: float, next_nav: float, changes: list) -> tuple[float, bool]:
+        """Fly the measurement-only slots from slot s on in one compiled call (kalman_jit.flyer:
+        the same truth, models, updates, draws and GNC-046 regrown test as _slot's), stopping
+        before the first GNC-046 evaluation due by the clock, at t_end, or at a slot whose
+        regrown test the bound does not settle (measured, then returned pending: its duties are
+        _slot's). Appends the committed slots' sigma records to ``changes``; returns (the slot to
+        go on from, pending)."""
+        sim = self.sim
+        order, checks = batch
+        bound = math.inf
+        limits = np.full(len(order), math.inf)
+        for f, ms in enumerate(order):
+            if ms.agent.state.app_running:
+                r = ms.risk
+                if r.stale:
+                    return s, False
+                bound = min(bound, r.t_eval + r.c.period_s)
+                limits[f] = r.c.regrow_factor * r.sigma_eval
+        navs = [ms.nav for ms in order]
+        first = navs[0]
+        period = first.meas_period_s
+        horizon = min(bound, t_end + NAV_SLOT_S)
+        kmax = max(1, min(64, int((horizon - s) / NAV_SLOT_S) + 1))
+        # each filter's draws up to the bound: its own schedule (a measurement at the first slot
+        # at or after each due time; _fly visits every one), drawn here from its generator
+        avail = np.zeros(len(navs), dtype=np.int64)
+        for f, n in enumerate(navs):
+            due = n.t_meas + period
+            u = s if due <= s else next_nav + NAV_SLOT_S * math.ceil((due - next_nav) / NAV_SLOT_S - 1e-12)
+            while u < bound and u <= t_end and avail[f] < kmax:
+                avail[f] += 1
+                due = u + period
+                u = next_nav + NAV_SLOT_S * math.ceil((due - next_nav) / NAV_SLOT_S - 1e-12)
+        noise = np.zeros((len(navs), max(1, int(avail.max())), 6))
+        for f, n in enumerate(navs):
+            need = int(avail[f])
+            if need:
+                ahead = n.ahead  # (the stream's draws in order: those taken before first)
+                have = 0 if ahead is None else min(need, ahead.shape[0])
+                if have:
+                    noise[f, :have] = ahead[:have]
+                    n.ahead = ahead[have:] if ahead.shape[0] > have else None
+                if need > have:
+                    noise[f, have:need] = n.rng.standard_normal((need - have, 6))
+        used = np.zeros(len(navs), dtype=np.int64)
+        t0, seg, x0 = sim.plant.segments[-1]
+        m0 = np.stack([n.model.kernel_params for n in navs])
+        tf = np.array([n.t for n in navs])
+        tm = np.array([n.t_meas for n in navs])
+        p = np.stack([n.P for n in navs])
+        x = np.stack([n.x for n in navs])
+        q = np.stack([n.Q for n in navs])
+        bnd = np.array([n._bound if n._bound_of is n.P else math.nan for n in navs])  # (nan: _fly's)
+        out_s = np.empty(kmax)
+        out_p = np.empty((len(navs), kmax, 6, 6))
+        out_upd = np.zeros((len(navs), kmax), dtype=np.bool_)
+        chk, targets, tol, a_m, along = checks
+        sc = np.array([float(t0), float(s), float(t_end), float(bound), float(next_nav), NAV_SLOT_S, float(period),
+                       float(first.a), a_m, along])
+        k, pending, s_next = kalman_jit.flyer()(seg.fly_params, x0, sc, m0, tf, tm, p, x, q, first._r_sd, limits,
+                                                bnd, noise, avail, used, out_s, out_p, out_upd, chk, targets, tol)
+        for f, n in enumerate(navs):
+            if used[f] < avail[f]:  # the draws not used: the filter's next ones
+                rest = noise[f, used[f]:avail[f]]
+                n.ahead = rest if n.ahead is None else np.concatenate([rest, n.ahead])
+        if k == 0:
+            return float(s_next), False
+        tokens = [tok() for tok in sim._sigma_tokens]
+        for j in range(k):
+            for f in range(len(navs)):
+                if out_upd[f, j]:
+                    tokens[f] = out_p[f, j]
+            changes.append((float(out_s[j]), *tokens))
+        for f, n in enumerate(navs):
+            n.degraded = False
+            done = np.flatnonzero(out_upd[f, :k])
+            if done.size:
+                n.P = n._bound_of = out_p[f, done[-1]]
+                n._bound = float(bnd[f])
+                n.x = x[f].copy()
+                n.t = n.t_meas = float(tm[f])
+                n.model = sim.plant.model_at(n.t)
+                n.updates += int(done.size)
+        return float(s_next), bool(pending)
+
+    def _slot(self, s: float, last_rx: dict, checking: list, changes: list,
+              measured: bool = False) -> tuple[str, bool]:
         """The GNC duties of navigation slot s inside a skip, in the engine's order (per member:
         measurement, GNC-046 evaluation if due and it flies, GNC events): ("gnc" | "tick" | "",
         whether an evaluation or a check moved a filter without a measurement). ``last_rx``: each
-        member's last reception at s."""
+        member's last reception at s. ``measured``: the slot's measurements were made already
+        (_fly_batch)."""
         from .engine import NAV_LINK_TIMEOUT_S
         sim = self.sim
         members = list(sim.members.values())
         moved = False
-        due = [ms.nav for ms in members if ms.nav.measurement_due(
-            float(s), "nav_diverged" in ms.faults or s - last_rx[ms.id] > NAV_LINK_TIMEOUT_S)]
-        if due:
-            G.measure(due, float(s), sim.plant.mean_roe(float(s)), sim.plant.model_at(float(s)))
-        did = bool(due)
+        if measured:
+            did = True
+        else:
+            due = [ms.nav for ms in members if ms.nav.measurement_due(
+                float(s), "nav_diverged" in ms.faults or s - last_rx[ms.id] > NAV_LINK_TIMEOUT_S)]
+            if due:
+                G.measure(due, float(s), sim.plant.mean_roe(float(s)), sim.plant.model_at(float(s)))
+            did = bool(due)
         for ms in members:
             if ms.agent.state.app_running and ms.risk.due_for(float(s), ms.nav):
                 if not self._risk_flies(ms):

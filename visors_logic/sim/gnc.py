@@ -154,6 +154,17 @@ class Navigation:
         self._bound_of: np.ndarray | None = None  # the covariance whose squared Frobenius norm of
         self._bound = 0.0                         # the RN block (sigma_exceeds) is _bound
         self._r_sd = np.array([config.meas_sigma_m] * 3 + [config.meas_sigma_m_s] * 3)  # RTN noise sd
+        # the generator's next measurement draws, taken by a compiled skip and not used there
+        # (events.EventStepper._fly_batch): the next measurements use them first (noise_draw)
+        self.ahead: np.ndarray | None = None
+
+    def noise_draw(self) -> np.ndarray:
+        """The next measurement's six standard normal draws from the filter's own stream."""
+        ahead = self.ahead
+        if ahead is None:
+            return self.rng.standard_normal(6)
+        self.ahead = ahead[1:] if ahead.shape[0] > 1 else None
+        return ahead[0]
 
     # -- time update
     def _propagate(self, dt: float) -> None:
@@ -330,7 +341,7 @@ def _kalman_update(navs: list, t: float, true_mean_roe: np.ndarray, model: Relat
             m0, t0 = n.model, n.t
             step = m0 is not None and t > t0
             n.x, p1, n._bound = jit(m0.kernel_params if step else m1, m1, n.P, n.x, n.Q,
-                                    t - t0 if step else 0.0, r_sd, true, n.rng.standard_normal(6))
+                                    t - t0 if step else 0.0, r_sd, true, n.noise_draw())
             n.model, n.t, n.t_meas = model, t, t
             n.P = n._bound_of = p1
             n.updates += 1
@@ -364,7 +375,7 @@ def _kalman_update(navs: list, t: float, true_mean_roe: np.ndarray, model: Relat
             x = m0.stm1(dt).dot(x)
             if m0.da_rate_per_s != 0.0:
                 x += m0.da_rate_per_s * m0.drag_response1(dt)
-        z = true + m_sd.dot(n.rng.standard_normal(6))
+        z = true + m_sd.dot(n.noise_draw())
         n.x = x + k.dot(z - x)
         n.model, n.t, n.t_meas = model, t, t
         n.P = n._bound_of = p1
@@ -672,9 +683,21 @@ ALONG_TRACK_TOLERANCE_FACTOR = 5.0
 
 def transfer_error_m(x: np.ndarray, target: np.ndarray, a_m: float) -> float:
     """Largest ROE error [m] of x from a target, the along-track one scaled down (see above)."""
-    err = [abs(u - v) * a_m for u, v in zip(np.asarray(x, float).tolist(), np.asarray(target, float).tolist())]
-    err[1] /= ALONG_TRACK_TOLERANCE_FACTOR  # (scalar math: the same operations as numpy's, bit for bit)
-    return max(err)
+    return transfer_error(np.asarray(x, float).tolist(), np.asarray(target, float).tolist(), a_m,
+                          ALONG_TRACK_TOLERANCE_FACTOR)
+
+
+def transfer_error(x, target, a_m: float, along_factor: float) -> float:
+    """transfer_error_m on six-element sequences (lists here; arrays where kalman_jit compiles it
+    for the skip's Transfer checks): scalar math, the same operations as numpy's, bit for bit."""
+    worst = 0.0
+    for i in range(6):
+        e = abs(x[i] - target[i]) * a_m
+        if i == 1:
+            e /= along_factor
+        if e > worst:
+            worst = e
+    return worst
 
 
 class Guidance:

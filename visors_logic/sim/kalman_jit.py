@@ -19,6 +19,15 @@ set-up that cost as much as the update in Python, issue #11); S = P + R factored
 Cholesky (S is positive definite: R is); K = P S^-1 by two triangular solves; x <- x + K (z - x)
 with z = truth + M_sd v; P <- K R (H = I: the Joseph form's value, see gnc._kalman_update); and
 the squared Frobenius norm of P's RN block (gnc.Navigation.sigma_exceeds).
+
+Two more kernels from the same source: the time update alone (predictor(): Navigation.predict
+between measurements), and the run of a skip's measurement-only slots (flyer():
+events.EventStepper._fly_batch), which in one call does per slot what _slot does in Python --
+the plant's truth and the epoch's model (roe.propagate1_entries, roe.chief_at1_entries), the due
+filters' updates with their own streams' draws, GNC-046's regrown test by the Frobenius bound,
+the Transfer's orbit_reached check (gnc.transfer_error) -- and hands back a slot where anything
+else may happen. Event stepping stays exactly the 1 Hz run (tests/sim/test_events.py, which
+also checks the compiled slots are flown there).
 """
 from __future__ import annotations
 
@@ -27,21 +36,22 @@ from typing import Any
 
 _KERNEL: Any = None
 _PREDICT: Any = None
+_FLY: Any = None
 _TRIED = False
 
 
 def kernel() -> Any:
     """The compiled update, or None (numba missing, or VISORS_LOGIC_NO_JIT=1). Imported and
     compiled (or loaded from the cache) on the first call only."""
-    global _KERNEL, _PREDICT, _TRIED
+    global _KERNEL, _PREDICT, _FLY, _TRIED
     if not _TRIED:
         _TRIED = True
         if os.environ.get("VISORS_LOGIC_NO_JIT", "") not in ("", "0"):
             return None
         try:
-            _KERNEL, _PREDICT = _compile()
+            _KERNEL, _PREDICT, _FLY = _compile()
         except ImportError:
-            _KERNEL = _PREDICT = None
+            _KERNEL = _PREDICT = _FLY = None
     return _KERNEL
 
 
@@ -51,10 +61,17 @@ def predictor() -> Any:
     return _PREDICT
 
 
+def flyer() -> Any:
+    """The compiled run of a skip's measurement-only slots (events.EventStepper._fly_batch), or
+    None as kernel()."""
+    kernel()
+    return _FLY
+
+
 def _compile() -> Any:
     import numpy as np
 
-    from ._kalman_kernel import predict, update
+    from ._kalman_kernel import fly, predict, update
 
     # loaded from numba's cache (or compiled, ~2 s) now, not at the first measurement: a
     # campaign's workers forked after warm-up start with it
@@ -63,4 +80,10 @@ def _compile() -> Any:
     m[12] = 7.0e6
     update(m, m, np.eye(6), np.zeros(6), np.zeros((6, 6)), 1.0, np.ones(6), np.zeros(6), np.zeros(6))
     predict(m, np.eye(6), np.zeros(6), np.zeros((6, 6)), 1.0)
-    return update, predict
+    two = np.stack([m, m])  # (the pair's two filters)
+    fly(np.zeros(24), np.zeros(6), np.array([0.0, 0.0, -1.0, 0.0, 0.0, 10.0, 60.0, 1.0, 1.0, 5.0]), two,
+        np.zeros(2), np.zeros(2), np.stack([np.eye(6)] * 2), np.zeros((2, 6)), np.zeros((2, 6, 6)), np.ones(6),
+        np.zeros(2), np.zeros(2), np.zeros((2, 1, 6)), np.zeros(2, dtype=np.int64), np.zeros(2, dtype=np.int64),
+        np.empty(1), np.empty((2, 1, 6, 6)), np.zeros((2, 1), dtype=np.bool_), np.zeros(2, dtype=np.bool_),
+        np.zeros((2, 6)), np.zeros(2))
+    return update, predict, fly

@@ -230,6 +230,48 @@ def drag1_entries(tau: float, j2: float, n: float, kap: float, eta: float, P: fl
     return (tau, -(1.5 * n + 3.5 * kap * (1.0 + eta) * P) * h, k * eyf * Q, -k * exf * Q, 0.0, k * S)
 
 
+def propagate1_entries(tau: float, da: float, dl: float, ex: float, ey: float, ix: float, iy: float,
+                       rate: float, j2: float, n: float, kap: float, eta: float, P: float, Q: float,
+                       S: float, T: float, argp_rate: float, exi: float, eyi: float) -> tuple:
+    """The ROE (da, dlambda, dex, dey, dix, diy) propagated over tau (RelativeOrbitModel.propagate1:
+    the STM rows and the drag response at da rate ``rate`` contracted with them), the model
+    arguments as stm1_entries'; scalar arithmetic only (also compiled by kalman_jit)."""
+    h = 0.5 * tau * tau
+    if j2 == 0.0:
+        return (da + rate * tau, dl - 1.5 * n * (tau * da + rate * h), ex, ey, ix, iy)
+    big_fg, big_g = (4.0 + 3.0 * eta) / eta ** 2, 1.0 / eta ** 2
+    rot = argp_rate * tau
+    cos_r, sin_r = math.cos(rot), math.sin(rot)
+    exf = exi * cos_r - eyi * sin_r
+    eyf = exi * sin_r + eyi * cos_r
+    kt = kap * tau
+    proj = exi * ex + eyi * ey
+    drift = 1.5 * n + 3.5 * kap * (1.0 + eta) * P
+    # the e-vector's and i-vector's secular J2 terms, drag's included (rows 2, 3 and 5)
+    w_e = kt * (3.5 * Q * da - 4.0 * big_g * Q * proj + 5.0 * S * ix) + 3.5 * kap * h * Q * rate
+    return (da + rate * tau,
+            dl - drift * (tau * da + rate * h) + kt * (big_fg * P * proj - (4.0 + 3.0 * eta) * S * ix),
+            cos_r * ex - sin_r * ey + eyf * w_e,
+            sin_r * ex + cos_r * ey - exf * w_e,
+            ix,
+            iy + kt * (3.5 * S * da - 4.0 * big_g * S * proj + 2.0 * T * ix) + 3.5 * kap * h * S * rate)
+
+
+def chief_at1_entries(tau: float, a: float, ex: float, ey: float, i: float, raan: float, u: float, j2: float,
+                      argp_rate: float, raan_rate: float, u_rate_j2: float, n: float,
+                      a_rate: float) -> tuple[float, float, float, float, float, float]:
+    """The chief's mean (a, e_x, e_y, i, RAAN, u) tau after its epoch (RelativeOrbitModel.chief_at1):
+    the secular J2 rates (j2 = 0: Keplerian) and a decay a_rate [m/s]; scalar arithmetic only
+    (also compiled by kalman_jit)."""
+    rot = (argp_rate if j2 != 0.0 else 0.0) * tau
+    cos_r, sin_r = math.cos(rot), math.sin(rot)
+    a_dot_rel = a_rate / a
+    u_rate = u_rate_j2 if j2 != 0.0 else n
+    return (a + a_rate * tau, ex * cos_r - ey * sin_r, ex * sin_r + ey * cos_r,
+            i, (raan + (raan_rate if j2 != 0.0 else 0.0) * tau) % TWO_PI,
+            (u + u_rate * tau - 0.75 * n * a_dot_rel * tau * tau) % TWO_PI)
+
+
 @dataclass(frozen=True)
 class RelativeOrbitModel:
     """Secular ROE dynamics about a given mean chief orbit (see module docstring).
@@ -275,6 +317,12 @@ class RelativeOrbitModel:
                 float(c.e_x), float(c.e_y))
 
     @functools.cached_property
+    def fly_params(self) -> np.ndarray:
+        """_entry_args, da rate, _chief_args as one float64 vector: a plant segment's model as
+        the compiled skip (kalman_jit.flyer) reads it (cached)."""
+        return np.array(self._entry_args + (self.da_rate_per_s,) + self._chief_args, dtype=float)
+
+    @functools.cached_property
     def kernel_params(self) -> np.ndarray:
         """What the scalar maps (stm1_entries, drag1_entries, rtn_to_roe_entries) read of this
         model as one float64 vector, _entry_args then (da_rate, a, u): the navigation filter's
@@ -295,49 +343,23 @@ class RelativeOrbitModel:
 
     def propagate1(self, roe0: np.ndarray, dt_s: float) -> np.ndarray:
         """propagate(roe0, dt_s)[0] for one scalar dt_s: the STM rows (stm1) and the drag
-        response contracted with roe0 in scalar math (the plants' per-measurement truth; the same
-        figures as stm1(dt_s) @ roe0 + da_rate drag_response1(dt_s) up to round-off,
-        tests/sim/test_roe.py)."""
-        tau = float(dt_s)
+        response contracted with roe0 in scalar math (propagate1_entries: the plants'
+        per-measurement truth; the same figures as stm1(dt_s) @ roe0 + da_rate drag_response1(dt_s)
+        up to round-off, tests/sim/test_roe.py)."""
         da, dl, ex, ey, ix, iy = np.asarray(roe0, dtype=float).tolist()
-        f = self.factors
-        rate = self.da_rate_per_s
-        h = 0.5 * tau * tau
-        if not self.j2:
-            return np.array([da + rate * tau, dl - 1.5 * f.n * (tau * da + rate * h), ex, ey, ix, iy])
-        c = self.chief
-        kap, eta = f.kappa, f.eta
-        big_fg, big_g = (4.0 + 3.0 * eta) / eta ** 2, 1.0 / eta ** 2
-        P, Q, S, T = f.P, f.Q, f.S, f.T
-        rot = f.argp_rate * tau
-        cos_r, sin_r = math.cos(rot), math.sin(rot)
-        exi, eyi = c.e_x, c.e_y
-        exf = exi * cos_r - eyi * sin_r
-        eyf = exi * sin_r + eyi * cos_r
-        kt = kap * tau
-        proj = exi * ex + eyi * ey
-        drift = 1.5 * f.n + 3.5 * kap * (1.0 + eta) * P
-        # the e-vector's and i-vector's secular J2 terms, drag's included (rows 2, 3 and 5)
-        w_e = kt * (3.5 * Q * da - 4.0 * big_g * Q * proj + 5.0 * S * ix) + 3.5 * kap * h * Q * rate
-        return np.array([
-            da + rate * tau,
-            dl - drift * (tau * da + rate * h) + kt * (big_fg * P * proj - (4.0 + 3.0 * eta) * S * ix),
-            cos_r * ex - sin_r * ey + eyf * w_e,
-            sin_r * ex + cos_r * ey - exf * w_e,
-            ix,
-            iy + kt * (3.5 * S * da - 4.0 * big_g * S * proj + 2.0 * T * ix) + 3.5 * kap * h * S * rate])
+        return np.array(propagate1_entries(float(dt_s), da, dl, ex, ey, ix, iy, self.da_rate_per_s,
+                                           *self._entry_args))
 
     def chief_at1(self, dt_s: float) -> tuple[float, float, float, float, float, float]:
         """chief_at(dt_s)[0] for one scalar dt_s, as a tuple (a, e_x, e_y, i, RAAN, u)."""
+        return chief_at1_entries(float(dt_s), *self._chief_args)
+
+    @functools.cached_property
+    def _chief_args(self) -> tuple[float, ...]:
+        """chief_at1_entries' arguments after tau (cached)."""
         c, f = self.chief, self.factors
-        tau = float(dt_s)
-        rot = (f.argp_rate if self.j2 else 0.0) * tau
-        cos_r, sin_r = math.cos(rot), math.sin(rot)
-        a_dot_rel = self.chief_a_rate_m_s / c.a_m
-        u_rate = f.arg_latitude_rate if self.j2 else f.n
-        return (c.a_m + self.chief_a_rate_m_s * tau, c.e_x * cos_r - c.e_y * sin_r, c.e_x * sin_r + c.e_y * cos_r,
-                c.i_rad, (c.raan_rad + (f.raan_rate if self.j2 else 0.0) * tau) % TWO_PI,
-                (c.u_rad + u_rate * tau - 0.75 * f.n * a_dot_rel * tau * tau) % TWO_PI)
+        return (c.a_m, c.e_x, c.e_y, c.i_rad, c.raan_rad, c.u_rad, 1.0 if self.j2 else 0.0, f.argp_rate,
+                f.raan_rate, f.arg_latitude_rate, f.n, self.chief_a_rate_m_s)
 
     def at(self, dt_s: float) -> RelativeOrbitModel:
         """The same model re-epoched dt_s later (the chief's mean elements carried forward)."""
