@@ -411,7 +411,7 @@ class EventStepper:
             if (type(n) is not G.Navigation or not receives[ms.id] or "nav_diverged" in ms.faults
                     or (n.c is not first.c and n.c != first.c) or n.a != first.a or n.model is None):
                 return None
-        chk = np.array([ms in checking for ms in order], dtype=np.bool_)
+        chk = np.array([any(ms is c for c in checking) for ms in order], dtype=np.bool_)
         targets = np.zeros((len(order), 6))
         tol = np.zeros(len(order))
         for f, ms in enumerate(order):
