@@ -14,11 +14,14 @@ import numba
 import numpy as np
 
 from .constants import MU_EARTH_M3_S2
-from .gnc import transfer_error
+from .gnc import _RN5, transfer_error
 from .roe import chief_at1_entries, drag1_entries, propagate1_entries, rtn_to_roe_entries, stm1_entries
 
 _MAPS = (stm1_entries, drag1_entries, rtn_to_roe_entries, propagate1_entries, chief_at1_entries, transfer_error)
-MAPS_HASH = hashlib.sha256("".join(inspect.getsource(f) for f in _MAPS).encode()).hexdigest()[:12]
+#: The ROE that enter the RN position (gnc._RN5: sigma_exceeds' Frobenius bound), a constant of
+#: the compiled code, hence in the hash too.
+RN5 = tuple(int(i) for i in _RN5)
+MAPS_HASH = hashlib.sha256(("".join(inspect.getsource(f) for f in _MAPS) + repr(RN5)).encode()).hexdigest()[:12]
 
 stm1 = numba.njit(cache=True, nogil=True)(stm1_entries)
 drag1 = numba.njit(cache=True, nogil=True)(drag1_entries)
@@ -131,12 +134,9 @@ def _update(m0, m1, p0, x0, q, dt, r_sd, truth, noise):  # pragma: no cover - co
                 acc += gain[i, k] * r[k, j]
             p1[i, j] = acc
     bound = 0.0
-    for i in range(n):
-        if i == 1:
-            continue
-        for j in range(n):
-            if j != 1:
-                bound += p1[i, j] * p1[i, j]
+    for i in RN5:
+        for j in RN5:
+            bound += p1[i, j] * p1[i, j]
     return x1, p1, bound
 
 
@@ -215,12 +215,9 @@ def _fly(pp, seg_x0, sc, m0, tf, tm, p, x, q, r_sd, limits, bnd, noise, avail, u
     for f in range(nf):
         if np.isnan(bnd[f]):  # the squared Frobenius norm of P's RN block, as _update's
             b = 0.0
-            for i in range(6):
-                if i == 1:
-                    continue
-                for j in range(6):
-                    if j != 1:
-                        b += p[f, i, j] * p[f, i, j]
+            for i in RN5:
+                for j in RN5:
+                    b += p[f, i, j] * p[f, i, j]
             bnd[f] = b
     while k < kmax:
         soonest = np.inf
