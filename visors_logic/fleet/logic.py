@@ -52,8 +52,9 @@ i's diagnosis of its pair with j (:attr:`FleetLogic.lost`). Without that section
 diagnose and decide, and nothing is excluded.
 
 **The record** (:meth:`FleetLogic.summary`): per member, the diagnosis changes (time, remote,
-statuses off nominal), the FR decisions (time, level and rule; the last of a cycle), and every change of
-role, mode and regime, with counts.
+statuses off nominal), the FR decisions that ran a response (time, level and rule; every one of a
+cycle, one per changed pair, in call order: ``Agent.decisions``; a held-back call is not one), and
+every change of role, mode and regime, with counts.
 """
 from __future__ import annotations
 
@@ -195,9 +196,9 @@ class FleetLogic:
             out = agent.tick(t, telemetry, inbox[i], ground=(ground[i],) if ground else (), bus_event=bus_event)
             sent += [(i, m) for m in out.messages]
             rec = self.records[i]
-            d = out.decision
-            if d is not None and d.level is not None:
-                rec.decisions.append((t, d.level, d.rule))
+            for d in agent.decisions:
+                if d.level is not None:
+                    rec.decisions.append((t, d.level, d.rule))
             for j, (_db, fd) in self.pairs[i].items():
                 if fd.last_reported is not self._reported[i][j]:
                     before, self._reported[i][j] = self._reported[i][j], fd.last_reported

@@ -15,7 +15,7 @@ from typing import Any
 from ..spec import ir
 from .detection import FaultDetector
 from .messages import Message, StateOfHealth
-from .state import AgentState, GroundCommand, StepInputs, StepOutputs
+from .state import AgentState, Decision, GroundCommand, StepInputs, StepOutputs
 from .step import Runtime
 from .telemetry import TelemetryDB
 
@@ -34,6 +34,9 @@ class Agent:
         self.db = TelemetryDB(spec, t0)
         self.statuses = dict(self.fd.healthy)
         self.seq = 0
+        # Every FR decision of the last tick, one per FR call, in call order (two members: at
+        # most one, the tick's ``decision``; more: one per changed pair, see _tick_pairs).
+        self.decisions: tuple[Decision, ...] = ()
         # More than two members: one diagnosis per remote ([FM] Figure 6: each member stores
         # the latest diagnosis of every remote), each with its own telemetry database (the
         # remote-filled channels) and FD history; the L2 table runs per pair (Runtime.step with
@@ -78,6 +81,7 @@ class Agent:
         inputs = StepInputs(self.statuses, changed, tuple(events), tuple(ground), inbox if was_running else (),
                             bus_event, bus_warning)
         self.state, out = self.runtime.step(self.state, inputs, self.id)
+        self.decisions = () if out.decision is None else (out.decision,)
         if out.messages:
             out = StepOutputs(tuple(self._stamp(m) for m in out.messages), out.decision, out.log)
         if self.state.app_running and not was_running:
@@ -94,16 +98,23 @@ class Agent:
         diagnosed apart, and each changed pair is one FR call about that remote (its peer), as
         consecutive steps of the definition: the first takes the ground commands, the bus and
         the received messages, the last the events (commands, messages, FR, events: the order
-        of one cycle)."""
+        of one cycle).
+
+        Every call's decision is in ``self.decisions``; the returned one is the last that ran a
+        response (``level`` set), else the last held back or idle: a later pair's held-back
+        call does not hide an earlier pair's executed response."""
         was_running = self.state.app_running
         changed: list[str] = []
+        by_sender: dict[str, list[Message]] = {}
+        if was_running:
+            for message in inbox:  # each pair's database reads its own remote's messages, in order
+                by_sender.setdefault(message.sender, []).append(message)
         for r, (db, fd) in self.pairs.items():
             if telemetry:
                 db.write(telemetry)
             if was_running:
-                for message in inbox:
-                    if message.sender == r:
-                        db.receive(message, t)
+                for message in by_sender.get(r, ()):
+                    db.receive(message, t)
                 self.pair_statuses[r], moved = fd.step(db.snapshot(t))
                 if moved:
                     changed.append(r)
@@ -111,7 +122,7 @@ class Agent:
         peers = changed or [self.remotes[0]]
         messages: list[Message] = []
         logs: list[str] = []
-        decision = None
+        decisions: list[Decision] = []
         for i, peer in enumerate(peers):
             first, last = i == 0, i == len(peers) - 1
             inputs = StepInputs(self.pair_statuses[peer], peer in changed, events if last else (),
@@ -120,7 +131,11 @@ class Agent:
             self.state, out = self.runtime.step(self.state, inputs, self.id)
             messages += [self._stamp(m) for m in out.messages]
             logs += out.log
-            decision = out.decision or decision
+            if out.decision is not None:
+                decisions.append(out.decision)
+        self.decisions = tuple(decisions)
+        ran = [d for d in decisions if d.level is not None]
+        decision = ran[-1] if ran else decisions[-1] if decisions else None
         if self.state.app_running and not was_running:  # every pair's volatile memory, as above
             self.pair_statuses = {r: self._forget(db, fd, t) for r, (db, fd) in self.pairs.items()}
             self.statuses = self.pair_statuses[self.remotes[0]]
