@@ -186,6 +186,10 @@ class DaskCluster:
             self.client = address
         info = self.client.scheduler_info()
         self.workers = max(1, sum(int(w.get("nthreads", 1)) for w in info.get("workers", {}).values()))
+        try:  # every worker imports the simulation (and loads the compiled filter) before its first run
+            self.client.run(warm)
+        except Exception:  # a worker that cannot: its runs say why, as crashed records
+            pass
         self.label = f"Dask cluster {self.client.scheduler.address} ({self.workers} worker threads)"
 
     def run(self, tasks: Iterable[Task], on_done: Callable[[dict], None]) -> None:
