@@ -7,16 +7,16 @@ Ratios are of CPU time (time.process_time), each the best of ``--repeat`` interl
 other processes on a shared machine move them little (wall time is printed too).
 
 Where the time goes (24 h, ROE plant; measured 2026-12-24 on the 2-core shared box, see the
-"by part" lines this prints): the agents tick 28 times in the whole day (the 1 Hz run: 172,802),
-so Agent.tick is ~0 %; what is left is the GNC the simulation flies for the agents: the
-navigation Kalman filter (~2,400 measurement updates, one a minute per member: ~50 % in numpy,
-~27 % compiled, gnc._kalman_update / kalman_jit.py), the plant's queries for those measurements
-and the GNC models (~8 %), guidance re-plans, GNC events and the event stepper's bookkeeping
-(~20 %; GNC-046 evaluations that find no risk are flown inside the skips, events.py);
-GNC-046's 24 h look-ahead (328 evaluations) is ~4 % since a closed-form clearance settles
-almost all of them without the 2,881-point grid (it was ~35 %). On the truth plant add the ECI
-RK4 (10 s nodes) and the osculating -> mean conversion of the nodes the filters measure (per
-chunk, vectorised), ~35 %.
+"by part" lines this prints, benchmarks/results/sim.txt): the agents tick 28 times in the whole
+day (the 1 Hz run: 172,802), so Agent.tick is ~1 %; what is left is the GNC the simulation flies
+for the agents. The navigation Kalman filter (~2,400 measurement updates, one a minute per
+member) is compiled (kalman_jit.py), and a skip's measurement-only slots -- the plant's truth,
+the epoch's model, the updates, GNC-046's regrown test and the Transfer checks -- run in one
+compiled call each (~23 %); guidance re-plans (~16 %), GNC-046's 24 h look-ahead (328
+evaluations, ~13 %: a closed-form clearance settles almost all of them without the 2,881-point
+grid), the records and the event stepper's bookkeeping share the rest. On the truth plant add
+the ECI RK4 (10 s nodes) and the osculating -> mean conversion of the nodes the filters measure
+(per chunk, vectorised), ~45 %.
 
 Run: .venv/bin/python benchmarks/bench_sim.py [--quick] [--repeat N]
 """
@@ -94,6 +94,7 @@ def by_part(spec, dynamics: str, duration: float) -> tuple[float, dict[str, floa
     for owner, name, label in (
             (G.CollisionRiskService, "evaluate", "GNC-046 evaluations"),
             (G, "measure", "navigation measurement updates"),
+            (EV.EventStepper, "_fly_batch", "compiled navigation slots (kalman_jit.flyer)"),
             (G.Navigation, "update", "navigation measurement updates"),
             (G.Navigation, "predict", "navigation predictions (GNC queries)"),
             (P.RoePlant, "mean_roe", "plant queries (measurements, models)"),
