@@ -166,3 +166,35 @@ def test_a_crossing_between_two_nodes_is_not_cleared():
     # a threshold the grid crosses (so "clear" would be false) but both nodes clear by metres
     for chunk in (86400.0, 21600.0):
         assert not rn_margin_clear(model, roe, nav, tau, worst + 0.5, chunk_s=chunk)
+
+
+@settings(max_examples=150, deadline=None)
+@given(state=states, sig=st.floats(0.001, 3.0), seed=st.integers(0, 1000), q=st.sampled_from([0.0, 3e-6, 1e-4]),
+       growth=st.sampled_from([0.0, 1e-4, -1e-4]), j2=st.booleans(), rate=st.sampled_from([0.0, RATE]),
+       threshold=st.floats(0.0, 150.0))
+def test_the_compiled_clearance_is_the_python_one(state, sig, seed, q, growth, j2, rate, threshold):
+    # safety.rn_margin_clear_core compiled (kalman_jit.clearance: the same source, its callees
+    # bound to their compiled twins) and run as Python give the same verdict
+    pytest.importorskip("numba")
+    import os
+
+    from visors_logic.sim import kalman_jit, safety
+    if os.environ.get("VISORS_LOGIC_NO_JIT", "") not in ("", "0"):
+        pytest.skip("VISORS_LOGIC_NO_JIT is set")
+    compiled = kalman_jit.clearance()
+    assert compiled is not None
+    model = _model(j2=j2, rate=rate)
+    roe, cov = _state(*state), _cov(sig, seed)
+    x = roe.tolist()
+    lam = max(float(cov.trace()) - float(cov[1, 1]), 0.0)
+    args = (x[0], x[2], x[3], x[4], x[5], lam, A_600_M, 86400.0, threshold, 3.0, q, growth, 21600.0, rate,
+            *model._entry_args)
+    assert compiled(*args) == safety.rn_margin_clear_core(*args)
+    # and its compiled callees are the Python ones, figure for figure
+    from visors_logic.sim import _kalman_kernel as K
+    from visors_logic.sim.roe import rn_elements1_entries
+    bounds = (x[0], x[2], x[3], x[4], x[5], 86400.0, rate, *model._entry_args)
+    assert np.allclose(K._secular_bounds(*bounds), safety.secular_bounds_entries(*bounds), rtol=1e-14, atol=0)
+    for tk in (0.0, 21600.0, 86400.0):
+        node = (tk, x[0], x[2], x[3], x[4], x[5], rate, *model._entry_args)
+        assert np.allclose(K._rn_elements1(*node), rn_elements1_entries(*node), rtol=1e-14, atol=1e-300)

@@ -1,27 +1,45 @@
-"""The compiled navigation update's source (imported by kalman_jit only when numba is there).
+"""The compiled GNC kernels' source (imported by kalman_jit only when numba is there): the
+navigation update, the time update, a skip's measurement-only slots, GNC-046's clearance.
 
-roe's scalar maps are compiled from their own Python source (one definition). numba's on-disk
-cache keys a function by its file's time stamp alone, not by the files of the functions it
-calls, so the kernel's cache name carries a hash of the maps' source: an edit of roe.py
-recompiles the kernel instead of loading one with the old maps inlined.
+Every piece of model arithmetic in them is a Python function of another module (roe's scalar
+maps, gnc.transfer_error, safety's clearance) compiled from its own source: one definition. A
+function that calls others (safety.rn_margin_clear_core) is compiled as a twin with its callees
+bound to their compiled versions. numba's on-disk cache keys a function by its own file's time
+stamp alone, not by the files of the functions it calls, so every compiled function's cache name
+carries MAPS_HASH, a hash of all those sources and of this file: an edit anywhere recompiles
+instead of loading code with the old arithmetic inlined.
 """
 from __future__ import annotations
 
 import hashlib
 import inspect
+import types
+from pathlib import Path
 
 import numba
 import numpy as np
 
 from .constants import MU_EARTH_M3_S2
 from .gnc import _RN5, transfer_error
-from .roe import chief_at1_entries, drag1_entries, propagate1_entries, rtn_to_roe_entries, stm1_entries
+from .roe import (
+    chief_at1_entries,
+    drag1_entries,
+    propagate1_entries,
+    rn_elements1_entries,
+    rtn_to_roe_entries,
+    stm1_entries,
+)
+from .safety import rn_margin_clear_core, secular_bounds_entries
 
-_MAPS = (stm1_entries, drag1_entries, rtn_to_roe_entries, propagate1_entries, chief_at1_entries, transfer_error)
+_MAPS = (stm1_entries, drag1_entries, rtn_to_roe_entries, propagate1_entries, chief_at1_entries, transfer_error,
+         rn_elements1_entries, secular_bounds_entries, rn_margin_clear_core)
 #: The ROE that enter the RN position (gnc._RN5: sigma_exceeds' Frobenius bound), a constant of
 #: the compiled code, hence in the hash too.
 RN5 = tuple(int(i) for i in _RN5)
-MAPS_HASH = hashlib.sha256(("".join(inspect.getsource(f) for f in _MAPS) + repr(RN5)).encode()).hexdigest()[:12]
+#: (this module's own source too: the compiled twins' callees are bound here, and a twin's cache
+#: is keyed by its source file's time stamp, not this one's)
+_SOURCES = "".join(inspect.getsource(f) for f in _MAPS) + repr(RN5) + Path(__file__).read_text(encoding="utf-8")
+MAPS_HASH = hashlib.sha256(_SOURCES.encode()).hexdigest()[:12]
 
 stm1 = numba.njit(cache=True, nogil=True)(stm1_entries)
 drag1 = numba.njit(cache=True, nogil=True)(drag1_entries)
@@ -299,3 +317,23 @@ def _fly(pp, seg_x0, sc, m0, tf, tm, p, x, q, r_sd, limits, bnd, noise, avail, u
 _update_jit = update
 _fly.__qualname__ = f"fly_{MAPS_HASH}"
 fly = numba.njit(cache=True, nogil=True)(_fly)
+
+
+def _with_compiled_callees(fn, name: str, **callees):
+    """``fn``'s own code with the global functions it calls bound to their compiled twins
+    (``callees``): one source, run as Python by its module and compiled here (its cache file
+    named with MAPS_HASH, as the kernels above)."""
+    scope = dict(fn.__globals__)
+    scope.update(callees)
+    twin = types.FunctionType(fn.__code__, scope, fn.__name__, fn.__defaults__, fn.__closure__)
+    twin.__qualname__ = f"{name}_{MAPS_HASH}"
+    twin.__module__ = fn.__module__
+    return twin
+
+
+_rn_elements1 = numba.njit(cache=True, nogil=True)(rn_elements1_entries)
+_secular_bounds = numba.njit(cache=True, nogil=True)(secular_bounds_entries)
+#: GNC-046's clearance (safety.rn_margin_clear_core) compiled
+clearance = numba.njit(cache=True, nogil=True)(_with_compiled_callees(
+    rn_margin_clear_core, "rn_margin_clear_core", rn_elements1_entries=_rn_elements1,
+    secular_bounds_entries=_secular_bounds))

@@ -32,6 +32,7 @@ alignment point (u - phi = -90 deg, where the radial offset is zero): |(a dl - 4
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -405,17 +406,26 @@ def time_to_risk(model: RelativeOrbitModel, roe: np.ndarray, cov: np.ndarray, gr
     margin above the threshold over the horizon (the closed-form e/i ellipse minimum at one node
     an hour, bounds of the drift between nodes and of sigma) the answer is None, as the grid's
     would be; otherwise the grid is evaluated as before."""
-    tau = np.arange(0.0, c.horizon_s + c.grid_s, c.grid_s)
+    tau = _look_ahead(c.horizon_s, c.grid_s)
     if rn_margin_clear(model, roe, cov, tau, c.threshold_m, c.n_sigma, q_rn_m2_s, growth_m_per_s):
         return None  # a lower bound of the margin clears the threshold on the whole grid
     return grid_time_to_risk(model, roe, cov, growth_m_per_s, c, q_rn_m2_s)
+
+
+@functools.lru_cache(maxsize=8)
+def _look_ahead(horizon_s: float, grid_s: float) -> np.ndarray:
+    """GNC-046's look-ahead times (every grid_s to the horizon), made once per configuration
+    (read-only: shared by every evaluation)."""
+    tau = np.arange(0.0, horizon_s + grid_s, grid_s)
+    tau.flags.writeable = False
+    return tau
 
 
 def grid_time_to_risk(model: RelativeOrbitModel, roe: np.ndarray, cov: np.ndarray, growth_m_per_s: float,
                       c: RiskConfig, q_rn_m2_s: float = 0.0) -> float | None:
     """:func:`time_to_risk` by the grid alone (every ``grid_s`` over the horizon, the crossing
     interpolated linearly): what the clearance shortcut must agree with."""
-    tau = np.arange(0.0, c.horizon_s + c.grid_s, c.grid_s)
+    tau = _look_ahead(c.horizon_s, c.grid_s)
     sep, sigma = rn_margin(model, roe, cov, tau)
     if q_rn_m2_s:
         sigma = np.sqrt(sigma * sigma + q_rn_m2_s * tau)

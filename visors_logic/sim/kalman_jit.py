@@ -37,21 +37,22 @@ from typing import Any
 _KERNEL: Any = None
 _PREDICT: Any = None
 _FLY: Any = None
+_CLEAR: Any = None
 _TRIED = False
 
 
 def kernel() -> Any:
     """The compiled update, or None (numba missing, or VISORS_LOGIC_NO_JIT=1). Imported and
     compiled (or loaded from the cache) on the first call only."""
-    global _KERNEL, _PREDICT, _FLY, _TRIED
+    global _KERNEL, _PREDICT, _FLY, _CLEAR, _TRIED
     if not _TRIED:
         _TRIED = True
         if os.environ.get("VISORS_LOGIC_NO_JIT", "") not in ("", "0"):
             return None
         try:
-            _KERNEL, _PREDICT, _FLY = _compile()
+            _KERNEL, _PREDICT, _FLY, _CLEAR = _compile()
         except ImportError:
-            _KERNEL = _PREDICT = _FLY = None
+            _KERNEL = _PREDICT = _FLY = _CLEAR = None
     return _KERNEL
 
 
@@ -59,6 +60,12 @@ def predictor() -> Any:
     """The compiled time update alone (gnc.Navigation._propagate), or None as kernel()."""
     kernel()
     return _PREDICT
+
+
+def clearance() -> Any:
+    """GNC-046's clearance (safety.rn_margin_clear_core) compiled, or None as kernel()."""
+    kernel()
+    return _CLEAR
 
 
 def flyer() -> Any:
@@ -71,7 +78,7 @@ def flyer() -> Any:
 def _compile() -> Any:
     import numpy as np
 
-    from ._kalman_kernel import fly, predict, update
+    from ._kalman_kernel import clearance, fly, predict, update
 
     # loaded from numba's cache (or compiled, ~2 s) now, not at the first measurement: a
     # campaign's workers forked after warm-up start with it
@@ -86,4 +93,6 @@ def _compile() -> Any:
         np.zeros(2), np.zeros(2), np.zeros((2, 1, 6)), np.zeros(2, dtype=np.int64), np.zeros(2, dtype=np.int64),
         np.empty(1), np.empty((2, 1, 6, 6)), np.zeros((2, 1), dtype=np.bool_), np.zeros(2, dtype=np.bool_),
         np.zeros((2, 6)), np.zeros(2))
-    return update, predict, fly
+    clearance(0.0, 1e-4, 0.0, 1e-4, 0.0, 1e-12, 7.0e6, 86400.0, 5.0, 3.0, 0.0, 0.0, 21600.0, 0.0, 1.0, 1e-3,
+              1e-6, 1.0, 1.0, 1.0, 1.0, 1.0, 1e-6, 0.0, 0.0)
+    return update, predict, fly, clearance

@@ -272,6 +272,26 @@ def chief_at1_entries(tau: float, a: float, ex: float, ey: float, i: float, raan
             (u + u_rate * tau - 0.75 * n * a_dot_rel * tau * tau) % TWO_PI)
 
 
+def rn_elements1_entries(tau: float, da: float, ex: float, ey: float, ix: float, iy: float, rate: float,
+                         j2: float, n: float, kap: float, eta: float, P: float, Q: float, S: float, T: float,
+                         argp_rate: float, exi: float, eyi: float) -> tuple[float, float, float, float, float]:
+    """(da, dex, dey, dix, diy) propagated over tau (RelativeOrbitModel.rn_elements1: the ROE that
+    enter the RN position), the model arguments as stm1_entries'; scalar arithmetic only (also
+    compiled by kalman_jit, for GNC-046's clearance)."""
+    x_da = da + rate * tau
+    if j2 == 0.0:
+        return x_da, ex, ey, ix, iy
+    big_g = 1.0 / eta ** 2
+    rot = argp_rate * tau
+    cr, sr = math.cos(rot), math.sin(rot)
+    exf, eyf = exi * cr - eyi * sr, exi * sr + eyi * cr
+    proj = exi * ex + eyi * ey
+    kt = kap * tau
+    w = kt * (3.5 * Q * da - 4.0 * big_g * Q * proj + 5.0 * S * ix) + (1.75 * kap * Q * rate) * tau * tau
+    return (x_da, cr * ex - sr * ey + eyf * w, sr * ex + cr * ey - exf * w, ix,
+            iy + kt * (3.5 * S * da - 4.0 * big_g * S * proj + 2.0 * T * ix) + (1.75 * kap * S * rate) * tau * tau)
+
+
 @dataclass(frozen=True)
 class RelativeOrbitModel:
     """Secular ROE dynamics about a given mean chief orbit (see module docstring).
@@ -478,25 +498,10 @@ class RelativeOrbitModel:
         return self._rn_elements(np.asarray(roe0, dtype=float).reshape(6), tau, cr, sr)
 
     def rn_elements1(self, roe0: np.ndarray | list, dt_s: float) -> tuple[float, float, float, float, float]:
-        """rn_elements at one scalar dt_s, with scalar math (a handful of nodes: cheaper than numpy)."""
-        tau = float(dt_s)
+        """rn_elements at one scalar dt_s, with scalar math (a handful of nodes: cheaper than numpy;
+        rn_elements1_entries)."""
         x = [float(v) for v in roe0]
-        da, ex, ey, ix, iy = x[0], x[2], x[3], x[4], x[5]
-        x_da = da + self.da_rate_per_s * tau
-        if not self.j2:
-            return x_da, ex, ey, ix, iy
-        c, f = self.chief, self.factors
-        kap, big_g = f.kappa, 1.0 / f.eta ** 2
-        Q, S, T = f.Q, f.S, f.T
-        rot = f.argp_rate * tau
-        cr, sr = math.cos(rot), math.sin(rot)
-        exf, eyf = c.e_x * cr - c.e_y * sr, c.e_x * sr + c.e_y * cr
-        proj = c.e_x * ex + c.e_y * ey
-        kt = kap * tau
-        rate = self.da_rate_per_s
-        w = kt * (3.5 * Q * da - 4.0 * big_g * Q * proj + 5.0 * S * ix) + (1.75 * kap * Q * rate) * tau * tau
-        return (x_da, cr * ex - sr * ey + eyf * w, sr * ex + cr * ey - exf * w, ix,
-                iy + kt * (3.5 * S * da - 4.0 * big_g * S * proj + 2.0 * T * ix) + (1.75 * kap * S * rate) * tau * tau)
+        return rn_elements1_entries(float(dt_s), x[0], x[2], x[3], x[4], x[5], self.da_rate_per_s, *self._entry_args)
 
     def _rn_elements(self, x: np.ndarray, tau: np.ndarray, cr: np.ndarray, sr: np.ndarray) -> tuple[np.ndarray, ...]:
         da, ex, ey, ix, iy = float(x[0]), float(x[2]), float(x[3]), float(x[4]), float(x[5])

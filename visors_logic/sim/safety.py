@@ -45,7 +45,7 @@ import math
 import numpy as np
 
 from .elements import DA, DEX, DEY, DIX, DIY, TWO_PI
-from .roe import RelativeOrbitModel, roe_to_rtn_matrix
+from .roe import RelativeOrbitModel, rn_elements1_entries, roe_to_rtn_matrix
 
 #: Minimum allowable RN-plane separation of GNC-046 [m].
 GNC046_THRESHOLD_M = 5.0
@@ -169,22 +169,29 @@ def secular_bounds(model: RelativeOrbitModel, roe0: np.ndarray | list, horizon_s
     rotation's derivative is w times a rotation. Every bound is monotonic in tau: taken at the
     horizon."""
     x = [float(v) for v in np.asarray(roe0, dtype=float).reshape(6)]
-    n0 = math.sqrt(x[DA] ** 2 + x[DEX] ** 2 + x[DEY] ** 2 + x[DIX] ** 2 + x[DIY] ** 2)
-    h = float(horizon_s)
-    rate = abs(model.da_rate_per_s)
-    if not model.j2:
+    return secular_bounds_entries(x[DA], x[DEX], x[DEY], x[DIX], x[DIY], float(horizon_s), model.da_rate_per_s,
+                                  *model._entry_args)
+
+
+def secular_bounds_entries(da: float, ex: float, ey: float, ix: float, iy: float, h: float, rate: float,
+                           j2: float, n: float, kappa: float, eta: float, P: float, Q: float, S: float,
+                           T: float, argp_rate: float, exi: float, eyi: float) -> tuple[float, float, float]:
+    """secular_bounds on scalars (x5 of the ROE, the horizon h, the da rate, the model arguments
+    of roe.stm1_entries): scalar arithmetic only (also compiled by kalman_jit)."""
+    n0 = math.sqrt(da ** 2 + ex ** 2 + ey ** 2 + ix ** 2 + iy ** 2)
+    rate = abs(rate)
+    if j2 == 0.0:
         eps = deps = w = 0.0
         d5, dd5 = h, 1.0
     else:
-        f, c = model.factors, model.chief
-        kap, big_g = abs(f.kappa), 1.0 / f.eta ** 2
-        q, s, tt = abs(f.Q), abs(f.S), abs(f.T)
-        e = math.hypot(c.e_x, c.e_y)
-        w = abs(f.argp_rate)
+        kap, big_g = abs(kappa), 1.0 / eta ** 2
+        q, s, tt = abs(Q), abs(S), abs(T)
+        e = math.hypot(exi, eyi)
+        w = abs(argp_rate)
         # squared Frobenius norms per kappa tau: rows 2-3 together (|e_f| = e), row 5
-        rows23 = e * e * ((3.5 * q) ** 2 + (4.0 * c.e_x * big_g * q) ** 2 + (4.0 * c.e_y * big_g * q) ** 2
+        rows23 = e * e * ((3.5 * q) ** 2 + (4.0 * exi * big_g * q) ** 2 + (4.0 * eyi * big_g * q) ** 2
                           + (5.0 * s) ** 2)
-        row5 = (3.5 * s) ** 2 + (4.0 * c.e_x * big_g * s) ** 2 + (4.0 * c.e_y * big_g * s) ** 2 + (2.0 * tt) ** 2
+        row5 = (3.5 * s) ** 2 + (4.0 * exi * big_g * s) ** 2 + (4.0 * eyi * big_g * s) ** 2 + (2.0 * tt) ** 2
         eps = kap * h * math.sqrt(rows23 + row5)
         # d/dtau (kappa tau e_f) = kappa (e_f + tau w rot(e_f)): |.| = kappa e sqrt(1 + w^2 tau^2)
         deps = kap * math.sqrt(rows23 * (1.0 + (w * h) ** 2) + row5)
@@ -216,29 +223,50 @@ def rn_margin_clear(model: RelativeOrbitModel, roe0: np.ndarray, covariance0: np
     if (tau.size < 1 or model.chief_a_rate_m_s or n_sigma < 0.0 or q_rn_m2_s < 0.0 or tau[0] < 0.0
             or not chunk_s > 0.0):
         return False
-    horizon = float(tau[-1])
-    m = max(1, math.ceil(horizon / chunk_s))
-    h = horizon / m
     x0 = np.asarray(roe0, dtype=float).reshape(6).tolist()
-    _, v_max, eps = secular_bounds(model, x0, horizon)
-    a = model.chief.a_m
     p = np.asarray(covariance0, dtype=float).reshape(6, 6)
     # lambda_max of the RN block of a covariance is at most its trace (all but dlambda)
     lam = max(float(p.trace()) - float(p[1, 1]), 0.0)
+    core = _compiled_clearance() or rn_margin_clear_core
+    return bool(core(x0[0], x0[2], x0[3], x0[4], x0[5], lam, float(model.chief.a_m), float(tau[-1]),
+                     float(threshold_m), float(n_sigma), float(q_rn_m2_s), float(growth_m_per_s), float(chunk_s),
+                     model.da_rate_per_s, *model._entry_args))
+
+
+def _compiled_clearance():
+    from . import kalman_jit
+    return kalman_jit.clearance()
+
+
+def rn_margin_clear_core(da0: float, ex0: float, ey0: float, ix0: float, iy0: float, lam: float, a: float,
+                         horizon: float, threshold_m: float, n_sigma: float, q_rn_m2_s: float,
+                         growth_m_per_s: float, chunk_s: float, rate: float, j2: float, n: float, kappa: float,
+                         eta: float, P: float, Q: float, S: float, T: float, argp_rate: float, exi: float,
+                         eyi: float) -> bool:
+    """rn_margin_clear on scalars (x5 of the ROE, lam >= lambda_max of the RN block of the
+    covariance, the chief's a, the horizon; the model arguments of roe.stm1_entries): scalar
+    arithmetic only, also compiled by kalman_jit (its callees bound to their compiled twins)."""
+    m = max(1, math.ceil(horizon / chunk_s))
+    h = horizon / m
+    _, v_max, eps = secular_bounds_entries(da0, ex0, ey0, ix0, iy0, horizon, rate, j2, n, kappa, eta, P, Q, S, T,
+                                           argp_rate, exi, eyi)
     sigma2 = 2.0 * a * a * lam * (1.0 + eps) ** 2
     limit = threshold_m + CLEAR_TOL_M
-    prev: tuple[float, float] | None = None
+    first = True
+    prev_s = prev_da = 0.0
     for k in range(m + 1):  # a handful of nodes: scalar math
         tk = h * k
-        da, ex, ey, ix, iy = model.rn_elements1(x0, tk)
+        da, ex, ey, ix, iy = rn_elements1_entries(tk, da0, ex0, ey0, ix0, iy0, rate, j2, n, kappa, eta, P, Q, S, T,
+                                                  argp_rate, exi, eyi)
         denom = ex * ex + ey * ey + ix * ix + iy * iy + math.hypot(ex + ix, ey + iy) * math.hypot(ex - ix, ey - iy)
         s_min = math.sqrt(2.0) * abs(ex * ix + ey * iy) / math.sqrt(denom) if denom > 0.0 else 0.0
-        if prev is not None:
-            sep = a * (0.5 * (prev[0] + s_min - v_max * h) - max(prev[1], abs(da)))
+        if not first:
+            sep = a * (0.5 * (prev_s + s_min - v_max * h) - max(prev_da, abs(da)))
             grown = growth_m_per_s * (tk if growth_m_per_s >= 0.0 else tk - h)
             if not sep - n_sigma * (math.sqrt(sigma2 + q_rn_m2_s * tk) + grown) >= limit:
                 return False
-        prev = (s_min, abs(da))
+        first = False
+        prev_s, prev_da = s_min, abs(da)
     return True
 
 
