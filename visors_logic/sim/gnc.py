@@ -101,8 +101,14 @@ try:
 
     def _inv(a: np.ndarray) -> np.ndarray:
         return _umath_linalg.inv(a, signature="d->d")
+
+    def _eigvalsh(a: np.ndarray) -> np.ndarray:
+        # np.linalg.eigvalsh's gufunc (the same bits, ascending), without its checks (the RN
+        # block's sigma: ~3 us instead of ~8 per 5x5)
+        return _umath_linalg.eigvalsh_lo(a, signature="d->d")
 except (ImportError, AttributeError):  # pragma: no cover - another numpy's layout
     _inv = np.linalg.inv
+    _eigvalsh = np.linalg.eigvalsh
 _IX5 = np.ix_(_RN5, _RN5)
 _EYE6, _ZERO66, _ZERO6 = np.eye(6), np.zeros((6, 6)), np.zeros(6)
 #: Whether _kalman_update may use the compiled update (kalman_jit.py) when numba is there.
@@ -242,8 +248,7 @@ class Navigation:
         """Conservative RN-plane 1-sigma [m] (any argument of latitude): the RN rows of the ROE ->
         RTN map have norm <= sqrt(2) a on (da, de, di). Cached until P changes."""
         if self._sigma_of is not self.P:
-            p5 = self.P[_RN5][:, _RN5]
-            self._sigma = float(math.sqrt(2.0 * max(float(np.linalg.eigvalsh(p5)[-1]), 0.0)) * self.a)
+            self._sigma = float(math.sqrt(2.0 * max(float(_eigvalsh(self.P[_IX5])[-1]), 0.0)) * self.a)
             self._sigma_of = self.P
         return self._sigma
 
@@ -284,7 +289,7 @@ class Navigation:
             else:
                 out[i] = tk
         if mats:
-            lam = np.linalg.eigvalsh(np.stack(mats)[:, _RN5][:, :, _RN5])[:, -1]
+            lam = _eigvalsh(np.stack(mats)[:, _RN5][:, :, _RN5])[:, -1]
             out[rows] = (np.sqrt(2.0 * np.maximum(lam, 0.0)) * self.a)[cols]
         return out
 
