@@ -47,6 +47,64 @@ rtn_to_roe = numba.njit(cache=True, nogil=True)(rtn_to_roe_entries)
 mu = MU_EARTH_M3_S2
 
 
+# 6x6 products as loops summing k ascending (the kernels' one way of multiplying)
+@numba.njit(cache=True, nogil=True)
+def _mat(e):  # pragma: no cover - compiled
+    out = np.empty((6, 6))
+    for i in range(6):
+        for j in range(6):
+            out[i, j] = e[6 * i + j]
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _mul(a, b):  # pragma: no cover - compiled
+    out = np.empty((6, 6))
+    for i in range(6):
+        for j in range(6):
+            acc = 0.0
+            for k in range(6):
+                acc += a[i, k] * b[k, j]
+            out[i, j] = acc
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _mul_t(a, b):  # pragma: no cover - compiled
+    return _mul(a, b.T)  # a b^T
+
+
+@numba.njit(cache=True, nogil=True)
+def _mul_v(a, v):  # pragma: no cover - compiled
+    out = np.empty(6)
+    for i in range(6):
+        acc = 0.0
+        for k in range(6):
+            acc += a[i, k] * v[k]
+        out[i] = acc
+    return out
+
+
+def _predict(m0, p0, x0, q, dt):  # pragma: no cover - compiled
+    # the time update alone (gnc.Navigation._propagate): x <- Phi x + rate d, P <- Phi P Phi^T + Q dt
+    phi = _mat(stm1(dt, m0[0], m0[1], m0[2], m0[3], m0[4], m0[5], m0[6], m0[7], m0[8], m0[9], m0[10]))
+    pp = _mul_t(_mul(phi, p0), phi)
+    for i in range(6):
+        for j in range(6):
+            pp[i, j] += q[i, j] * dt
+    x = _mul_v(phi, x0)
+    rate = m0[11]
+    if rate != 0.0:
+        d = drag1(dt, m0[0], m0[1], m0[2], m0[3], m0[4], m0[5], m0[6], m0[7], m0[8], m0[9], m0[10])
+        for i in range(6):
+            x[i] += rate * d[i]
+    return x, pp
+
+
+_predict.__qualname__ = f"predict_{MAPS_HASH}"
+predict = numba.njit(cache=True, nogil=True)(_predict)
+
+
 def _update(m0, m1, p0, x0, q, dt, r_sd, truth, noise):  # pragma: no cover - compiled
     # m0, m1: RelativeOrbitModel.kernel_params of the filter's model (time update over dt >
     # 0 from its epoch; dt = 0: none) and of the measurement epoch's (the measurement map)
@@ -54,56 +112,18 @@ def _update(m0, m1, p0, x0, q, dt, r_sd, truth, noise):  # pragma: no cover - co
     pp = np.empty((n, n))
     x = np.empty(n)
     if dt > 0.0:
-        e = stm1(dt, m0[0], m0[1], m0[2], m0[3], m0[4], m0[5], m0[6], m0[7], m0[8], m0[9], m0[10])
-        phi = np.empty((n, n))
-        for i in range(n):
-            for j in range(n):
-                phi[i, j] = e[6 * i + j]
-        tmp = np.empty((n, n))
-        for i in range(n):
-            for j in range(n):
-                acc = 0.0
-                for k in range(n):
-                    acc += phi[i, k] * p0[k, j]
-                tmp[i, j] = acc
-        for i in range(n):
-            for j in range(n):
-                acc = 0.0
-                for k in range(n):
-                    acc += tmp[i, k] * phi[j, k]
-                pp[i, j] = acc + q[i, j] * dt
-        rate = m0[11]
-        if rate != 0.0:
-            d = drag1(dt, m0[0], m0[1], m0[2], m0[3], m0[4], m0[5], m0[6], m0[7], m0[8], m0[9], m0[10])
-            for i in range(n):
-                acc = 0.0
-                for k in range(n):
-                    acc += phi[i, k] * x0[k]
-                x[i] = acc + rate * d[i]
-        else:
-            for i in range(n):
-                acc = 0.0
-                for k in range(n):
-                    acc += phi[i, k] * x0[k]
-                x[i] = acc
+        x, pp = predict(m0, p0, x0, q, dt)  # the time update
     else:
         for i in range(n):
             x[i] = x0[i]
             for j in range(n):
                 pp[i, j] = p0[i, j]
     # the measurement noise in ROE at the measurement epoch: M diag(sd) and R = M diag(sd)^2 M^T
-    em = rtn_to_roe(m1[12], m1[13], mu)
-    m_sd = np.empty((n, n))
+    m_sd = _mat(rtn_to_roe(m1[12], m1[13], mu))
     for i in range(n):
         for j in range(n):
-            m_sd[i, j] = em[6 * i + j] * r_sd[j]
-    r = np.empty((n, n))
-    for i in range(n):
-        for j in range(n):
-            acc = 0.0
-            for k in range(n):
-                acc += m_sd[i, k] * m_sd[j, k]
-            r[i, j] = acc
+            m_sd[i, j] *= r_sd[j]
+    r = _mul_t(m_sd, m_sd)
     # S = P + R = L L^T
     low = np.zeros((n, n))
     for j in range(n):
@@ -132,25 +152,13 @@ def _update(m0, m1, p0, x0, q, dt, r_sd, truth, noise):  # pragma: no cover - co
                 acc -= low[k, i] * gain[c, k]
             gain[c, i] = acc / low[i, i]
     # innovation z - x, z = truth + M_sd v
-    dz = np.empty(n)
+    dz = _mul_v(m_sd, noise)
     for i in range(n):
-        acc = 0.0
-        for k in range(n):
-            acc += m_sd[i, k] * noise[k]
-        dz[i] = truth[i] + acc - x[i]
-    x1 = np.empty(n)
+        dz[i] = truth[i] + dz[i] - x[i]
+    x1 = _mul_v(gain, dz)
     for i in range(n):
-        acc = 0.0
-        for k in range(n):
-            acc += gain[i, k] * dz[k]
-        x1[i] = x[i] + acc
-    p1 = np.empty((n, n))
-    for i in range(n):
-        for j in range(n):
-            acc = 0.0
-            for k in range(n):
-                acc += gain[i, k] * r[k, j]
-            p1[i, j] = acc
+        x1[i] = x[i] + x1[i]
+    p1 = _mul(gain, r)
     bound = 0.0
     for i in RN5:
         for j in RN5:
@@ -162,41 +170,6 @@ _update.__qualname__ = f"update_{MAPS_HASH}"  # the cache's file name (see the m
 update = numba.njit(cache=True, nogil=True)(_update)
 
 
-def _predict(m0, p0, x0, q, dt):  # pragma: no cover - compiled
-    # the time update alone (gnc.Navigation._propagate): x <- Phi x + rate d, P <- Phi P Phi^T + Q dt
-    n = 6
-    e = stm1(dt, m0[0], m0[1], m0[2], m0[3], m0[4], m0[5], m0[6], m0[7], m0[8], m0[9], m0[10])
-    phi = np.empty((n, n))
-    for i in range(n):
-        for j in range(n):
-            phi[i, j] = e[6 * i + j]
-    tmp = np.empty((n, n))
-    for i in range(n):
-        for j in range(n):
-            acc = 0.0
-            for k in range(n):
-                acc += phi[i, k] * p0[k, j]
-            tmp[i, j] = acc
-    pp = np.empty((n, n))
-    for i in range(n):
-        for j in range(n):
-            acc = 0.0
-            for k in range(n):
-                acc += tmp[i, k] * phi[j, k]
-            pp[i, j] = acc + q[i, j] * dt
-    x = np.empty(n)
-    rate = m0[11]
-    d = drag1(dt, m0[0], m0[1], m0[2], m0[3], m0[4], m0[5], m0[6], m0[7], m0[8], m0[9], m0[10])
-    for i in range(n):
-        acc = 0.0
-        for k in range(n):
-            acc += phi[i, k] * x0[k]
-        x[i] = acc + rate * d[i] if rate != 0.0 else acc
-    return x, pp
-
-
-_predict.__qualname__ = f"predict_{MAPS_HASH}"
-predict = numba.njit(cache=True, nogil=True)(_predict)
 
 
 propagate1 = numba.njit(cache=True, nogil=True)(propagate1_entries)
