@@ -13,6 +13,7 @@ through the same command, store, executors, summary and report as a VISORS campa
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import re
@@ -31,6 +32,28 @@ from .conftest import HERE, REPO, SMALL, comparable
 FLEET_SMALL = HERE / "campaigns" / "fleet_small.yaml"
 AFF = REPO / "scenarios" / "aff"
 RUNS = 4
+
+
+def _source_digest() -> str:
+    """visors_logic's Python source as it is on disk now."""
+    h = hashlib.sha256()
+    for p in sorted((REPO / "visors_logic").rglob("*.py")):
+        h.update(str(p.relative_to(REPO)).encode() + b"\0" + p.read_bytes())
+    return h.hexdigest()
+
+
+# A Dask worker is a fresh process: it imports visors_logic from disk when the test runs, while
+# this process (the serial records) and the local pool (forked from it) run what was imported at
+# collection. The records are seeded and hold no wall time but wall_s (the same in fresh processes,
+# in any run order, under any hash seed), so an edit of the source in between (a shared working
+# tree) makes them differ with no bug in the code: the message says so when it happened.
+_SOURCE_AT_IMPORT = _source_digest()
+
+
+def _source_note() -> str:
+    return ("" if _source_digest() == _SOURCE_AT_IMPORT else
+            "visors_logic's source changed on disk during this session: the Dask workers ran the new code, "
+            "the serial and pool records the code imported before")
 
 
 def _records(out: Path) -> list[dict]:
@@ -192,10 +215,10 @@ def test_dask_cluster_and_local_pool_give_the_serial_fleet_records(serial, tmp_p
     assert main(["-q", "campaign", str(FLEET_SMALL), "--out", str(tmp_path / "pool"), "--runs", str(RUNS),
                  "--workers", "2"]) == code
     dask, pool, alone = _records(tmp_path / "dask"), _records(tmp_path / "pool"), _records(out)
-    assert comparable(dask) == comparable(pool) == comparable(alone)
+    assert comparable(dask) == comparable(pool) == comparable(alone), _source_note()
     s_dask, s_serial = (json.loads((d / "summary.json").read_text()) for d in (tmp_path / "dask", out))
     for key in ("outcomes", "fleet", "worst_runs", "failing_runs"):
-        assert s_dask[key] == s_serial[key]
+        assert s_dask[key] == s_serial[key], _source_note()
 
 
 def _campaign(tmp_path: Path, name: str, base: str, body: str) -> Path:
