@@ -49,6 +49,12 @@ from . import kalman_jit
 NAV_SLOT_S = 10.0
 
 
+def slot_at_or_after(x: float, next_nav: float) -> float:
+    """The first 10 s navigation slot at or after x on the grid through next_nav (the compiled
+    skip, _kalman_kernel._fly, steps the same grid by the same formula)."""
+    return next_nav + NAV_SLOT_S * math.ceil((x - next_nav) / NAV_SLOT_S - 1e-12)
+
+
 _SOH_FIELDS = tuple(f.name for f in fields(StateOfHealth))
 
 
@@ -182,8 +188,7 @@ class EventStepper:
         sim = self.sim
 
         def slot(x: float) -> float:
-            x = max(x, t + 1e-9, next_nav)
-            return next_nav + NAV_SLOT_S * math.ceil((x - next_nav) / NAV_SLOT_S - 1e-12)
+            return slot_at_or_after(max(x, t + 1e-9, next_nav), next_nav)
 
         due = [math.inf]
         nav = ms.nav
@@ -337,10 +342,7 @@ class EventStepper:
         receives = {ms.id: self._receives(ms, float(step + 1)) for ms in members}
         checking = [ms for ms in members if self._transfer_checks(ms)]
 
-        def slot_at_or_after(x: float) -> float:
-            return next_nav + NAV_SLOT_S * math.ceil((x - next_nav) / NAV_SLOT_S - 1e-12)
-
-        s = slot_at_or_after(step + 1) if next_nav <= step else next_nav
+        s = slot_at_or_after(step + 1, next_nav) if next_nav <= step else next_nav
         revisit = math.inf  # a check moved a filter without a measurement: look at GNC-046 next slot
         # the GNC-046 evaluations flown inside the skip (_risk_flies; the others bound it): due by
         # the clock, or by sigma regrown -- now, or after a slot that changes the filter (the
@@ -381,7 +383,7 @@ class EventStepper:
             if soonest == math.inf:
                 break
             if soonest > s:
-                s = slot_at_or_after(soonest)
+                s = slot_at_or_after(soonest, next_nav)
                 continue
             outcome, moved = self._slot(s, {ms.id: float(s) if receives[ms.id] else ms.last_rx for ms in members},
                                         checking, changes)
@@ -449,11 +451,10 @@ class EventStepper:
         avail = np.zeros(len(navs), dtype=np.int64)
         for f, n in enumerate(navs):
             due = n.t_meas + period
-            u = s if due <= s else next_nav + NAV_SLOT_S * math.ceil((due - next_nav) / NAV_SLOT_S - 1e-12)
+            u = s if due <= s else slot_at_or_after(due, next_nav)
             while u < bound and u <= t_end and avail[f] < kmax:
                 avail[f] += 1
-                due = u + period
-                u = next_nav + NAV_SLOT_S * math.ceil((due - next_nav) / NAV_SLOT_S - 1e-12)
+                u = slot_at_or_after(u + period, next_nav)
         noise = np.zeros((len(navs), max(1, int(avail.max())), 6))
         for f, n in enumerate(navs):
             need = int(avail[f])
@@ -588,8 +589,7 @@ class EventStepper:
                 fd = agent.fd
                 conds = [(fd._monitors[i][3][j][0], fd._runs[i][j] > 0) for i, j in readers]
                 probes[ms.id] = (env, conds)
-        slot = (next_nav if next_nav > step
-                else next_nav + NAV_SLOT_S * math.ceil((step + 1 - next_nav) / NAV_SLOT_S - 1e-12))
+        slot = next_nav if next_nav > step else slot_at_or_after(step + 1, next_nav)
         # radio states and outages only change at the skip's bounds: fixed for the whole skip
         out = link.out(float(step + 1))
         radio = {ms.id: sim._radio_ok(ms) for ms in members}

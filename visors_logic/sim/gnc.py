@@ -110,7 +110,6 @@ except (ImportError, AttributeError):  # pragma: no cover - another numpy's layo
     _inv = np.linalg.inv
     _eigvalsh = np.linalg.eigvalsh
 _IX5 = np.ix_(_RN5, _RN5)
-_EYE6, _ZERO66, _ZERO6 = np.eye(6), np.zeros((6, 6)), np.zeros(6)
 #: Whether _kalman_update may use the compiled update (kalman_jit.py) when numba is there.
 _JIT = True
 

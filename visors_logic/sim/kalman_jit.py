@@ -1,4 +1,5 @@
-"""The navigation filter's measurement update compiled with numba (optional: the ``fast`` extra).
+"""The GNC's compiled kernels (numba, optional: the ``fast`` extra): the navigation filter's
+measurement update, its time update, a skip's measurement-only slots, GNC-046's clearance.
 
 Why: a pair-day run makes ~1,200 measurement updates of two 6-state filters (gnc.Navigation,
 one a minute each), and in numpy every 6x6 product, sum and inverse is a call costing more than

@@ -44,6 +44,7 @@ import math
 
 import numpy as np
 
+from . import kalman_jit
 from .elements import DA, DEX, DEY, DIX, DIY, TWO_PI
 from .roe import RelativeOrbitModel, rn_elements1_entries, roe_to_rtn_matrix
 
@@ -227,15 +228,10 @@ def rn_margin_clear(model: RelativeOrbitModel, roe0: np.ndarray, covariance0: np
     p = np.asarray(covariance0, dtype=float).reshape(6, 6)
     # lambda_max of the RN block of a covariance is at most its trace (all but dlambda)
     lam = max(float(p.trace()) - float(p[1, 1]), 0.0)
-    core = _compiled_clearance() or rn_margin_clear_core
+    core = kalman_jit.clearance() or rn_margin_clear_core
     return bool(core(x0[0], x0[2], x0[3], x0[4], x0[5], lam, float(model.chief.a_m), float(tau[-1]),
                      float(threshold_m), float(n_sigma), float(q_rn_m2_s), float(growth_m_per_s), float(chunk_s),
                      model.da_rate_per_s, *model._entry_args))
-
-
-def _compiled_clearance():
-    from . import kalman_jit
-    return kalman_jit.clearance()
 
 
 def rn_margin_clear_core(da0: float, ex0: float, ey0: float, ix0: float, iy0: float, lam: float, a: float,
