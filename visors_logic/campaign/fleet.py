@@ -61,6 +61,7 @@ import math
 from collections import Counter
 from typing import Any
 
+from ..fleet.scenario import response_of
 from ..spec.errors import Collector
 from ..spec.yamlsource import Node
 from .model import DIST, SCHEMA, Param, _bounds, _dist_param
@@ -327,7 +328,7 @@ def fault_class(sc: dict) -> str:
     """The faults a run injects by kind and count, with the response ('none': no fault)."""
     kinds = Counter(str(f.get("what", "no_correction")) for f in sc.get("faults") or [])
     text = "+".join(f"{c}x {k}" if c > 1 else k for k, c in sorted(kinds.items())) or "none"
-    response = sc.get("response", "spec" if sc.get("spec") else "none")
+    response = response_of(sc)
     return text + (f" / {response}" if response != "none" else "")
 
 
@@ -358,7 +359,7 @@ def record(s: dict, checks: list[tuple[str, bool, str]], index: int, sc: dict, p
     return {
         "index": index, "name": sc["name"], "seed": sc["seed"], "fault_class": fault_class(sc),
         "outcome": flags[0] if flags else "passed", "flags": flags, "failed_checks": failed,
-        "n": n, "response": sc.get("response", "spec" if sc.get("spec") else "none"), "faults": faults,
+        "n": n, "response": response_of(sc), "faults": faults,
         "detection_latency_s": latencies, "faults_detected": len(latencies), "faults_missed": missed,
         "false_alarms": int(s["false_alarms"]),
         "healthy_member_hours": (n - faulty) * float(s["duration_s"]) / 3600.0,

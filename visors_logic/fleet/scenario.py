@@ -171,6 +171,12 @@ def is_fleet(path: Path) -> bool:
                for line in head.splitlines())
 
 
+def response_of(data) -> str:
+    """A fleet scenario's response: as written, else ``spec`` when it names a spec (its Agents
+    decide), else ``none``."""
+    return str(data.get("response", "spec" if "spec" in data else "none"))
+
+
 def load(path: str | Path) -> FleetScenario:
     """Read and validate one fleet scenario; raise :class:`ScenarioError` with every problem."""
     path = Path(path)
@@ -246,7 +252,7 @@ def load(path: str | Path) -> FleetScenario:
         out.append(Diagnostic(aff_.at("period_s") if "period_s" in aff_ else data.at("tick_s"),
                               f"the AFF period {aff_period} s is not a whole number of ticks of {tick} s",
                               "make aff.period_s a multiple of tick_s"))
-    response = data.get("response", "spec" if "spec" in data else "none")
+    response = response_of(data)
     spec = _spec(path, data, n, out)
     if response == "spec" and "spec" not in data:
         out.append(Diagnostic(data.at("response"), "response: spec needs a spec whose Agents decide",
